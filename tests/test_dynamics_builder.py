@@ -25,8 +25,8 @@ FIELDS = {
     "v_static_m_s": (0.2, lambda m: m.laws.v_s),
     "v_dynamic_m_s": (2.0, lambda m: m.laws.v_d),
     "oil_viscosity_mpa_s": (20.0, lambda m: m.laws.eta * 1e3),
-    "guide_eps_max": (0.9, lambda m: m.laws.guide_eps_max),
-    "guide_contact_stiffness_n_m": (2e8, lambda m: m.laws.K_guide),
+    "guide_contact": ("penalty", lambda m: m.laws.guide_exponent == 1.0),
+    "guide_contact_friction": (0.2, lambda m: m.laws.mu_guide),
     "guide_contact_damping_ns_m": (300.0, lambda m: m.laws.c_guide),
     "drag_coefficient": (1.2, lambda m: m.laws.drag_cd),
     "housing_stiffness_n_m": (4e8, lambda m: m.support_stiffness),
@@ -42,8 +42,31 @@ def test_every_option_reaches_the_model(name):
     cfg = dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, **{name: value}))
     cfg.dynamics.validate()
     got = read(BearingModel.from_config(cfg))
+    if name == "guide_contact":
+        assert got and not base
+        return
     assert got == pytest.approx(value) if isinstance(value, float) else got == value
     assert got != base
+
+
+# read by the former closure only (dynamics.guide_contact = "penalty")
+PENALTY_FIELDS = {
+    "guide_eps_max": (0.9, lambda m: m.laws.guide_eps_max),
+    "guide_contact_stiffness_n_m": (2e8, lambda m: m.laws.K_guide),
+}
+
+
+@pytest.mark.parametrize("name", list(PENALTY_FIELDS))
+def test_penalty_closure_options_reach_the_model(name):
+    value, read = PENALTY_FIELDS[name]
+    cfg = n1013()
+    cfg = dataclasses.replace(
+        cfg, dynamics=dataclasses.replace(cfg.dynamics, guide_contact="penalty")
+    )
+    base = read(BearingModel.from_config(cfg))
+    cfg = dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, **{name: value}))
+    got = read(BearingModel.from_config(cfg))
+    assert got == pytest.approx(value) and got != base
 
 
 def test_derived_options_reach_the_model():

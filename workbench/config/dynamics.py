@@ -106,14 +106,41 @@ class DynamicsOptions:
     # Table 2; the short-bearing force scales with L^3, so two lands carry 2 (1/2)^3 = 1/4 of
     # the single land's force: Ocvirk, NACA TN 2808, 1952). "single": one land of 4.7 mm.
     guide_lands: Literal["side_beams", "single"] = "side_beams"
-    # Eccentricity ratio at which the film is taken as closed and a stiff contact
-    # takes over (ASSUMED: 0.95, where the short-bearing force is already ~100x its
-    # value at eps = 0.5).
+    # What holds the cage when the guide film gets thin (laws.guidance, docs/theory/dynamics.md
+    # "The cage on its land"):
+    # "hertz" (default): the film carries the cage down to the minimum film thickness
+    #   h_lim = guide_film_parameter_min * sqrt(Rq_cage^2 + Rq_land^2) (the film parameter
+    #   Lambda = h/sigma below which asperities touch), i.e. up to eps_max = 1 - h_lim/C; deeper,
+    #   the bore bears on the lands as a Hertz line contact of brass on steel (Palmgren's
+    #   Q = K delta^(10/9), K scaled to E*(brass, steel) as the pocket contact, one contact per
+    #   land of the land width) with Coulomb friction guide_contact_friction at the contact.
+    # "penalty": the former closure: the film frozen at guide_eps_max and a linear penalty
+    #   guide_contact_stiffness_n_m, no friction (kept to reproduce earlier results).
+    guide_contact: Literal["hertz", "penalty"] = "hertz"
+    # Rq of the cage bore: finish-turned brass, Ra 0.4-1.6 um (Machinery's Handbook, 30th ed.,
+    # "Surface texture": roughness produced by common production methods); ASSUMED Ra 0.63 um,
+    # Rq = 1.25 Ra (Gaussian heights) = 0.8 um.
+    guide_roughness_cage_um: float = 0.8
+    # Rq of the inner-ring rib (land): ground bearing steel, Ra 0.1-0.3 um (Harris & Kotzalas,
+    # Rolling Bearing Analysis, 5th ed., 2007, Vol. 1 ch. 12, ground ring surfaces); ASSUMED
+    # Ra 0.16 um, Rq 0.2 um.
+    guide_roughness_land_um: float = 0.2
+    # Film parameter Lambda = h_min / sigma at which the full film ends and asperities carry
+    # load: 3 (Hamrock, Schmid & Jacobson, Fundamentals of Machine Elements, 2nd ed., 2004,
+    # sec. 8.7: full film for Lambda > 3, mixed for 1 < Lambda < 3; Patir & Cheng 1978).
+    guide_film_parameter_min: float = 3.0
+    # Coulomb friction of the brass bore on the steel land where they touch, boundary
+    # lubricated: 0.1 (copper alloys on steel, boundary lubrication 0.05-0.15: Rabinowicz,
+    # Friction and Wear of Materials, 2nd ed., 1995, ch. 4; Bowden & Tabor 1950). ASSUMED.
+    guide_contact_friction: float = 0.1
+    # guide_contact = "penalty" only: eccentricity ratio at which the film is taken as closed
+    # (ASSUMED 0.95) and the linear penalty stiffness [N/m] beyond it (a penalty, not a
+    # physical value; Adams IMPACT practice).
     guide_eps_max: float = 0.95
-    # ASSUMED: linear penalty stiffness [N/m] and damping [N s/m] of the cage-land contact
-    # once the film has closed (a penalty, not a physical value: stiff against the
-    # ~1 N guide forces, soft enough not to set the step size; Adams IMPACT practice).
     guide_contact_stiffness_n_m: float = 1.0e8
+    # ASSUMED: contact damping [N s/m] of the cage on its land (both closures), ramped in over
+    # damping_ramp_um; small beside the squeeze film's own damping near closure (~5e4 N s/m
+    # at eps = 0.99).
     guide_contact_damping_ns_m: float = 200.0
 
     # ---- outer ring support -----------------------------------------------------------
@@ -259,6 +286,10 @@ class DynamicsOptions:
         if not (isinstance(self.guide_eps_max, (int, float)) and 0 < self.guide_eps_max < 1):
             raise ConfigError(f"{p}.guide_eps_max", self.guide_eps_max, "must lie in (0, 1)")
         _positive(f"{p}.guide_contact_stiffness_n_m", self.guide_contact_stiffness_n_m)
+        _non_negative(f"{p}.guide_roughness_cage_um", self.guide_roughness_cage_um)
+        _non_negative(f"{p}.guide_roughness_land_um", self.guide_roughness_land_um)
+        _positive(f"{p}.guide_film_parameter_min", self.guide_film_parameter_min)
+        _non_negative(f"{p}.guide_contact_friction", self.guide_contact_friction)
         _non_negative(f"{p}.guide_contact_damping_ns_m", self.guide_contact_damping_ns_m)
         z = self.modal_damping_ratio
         if not (isinstance(z, (int, float)) and 0 <= z < 1):

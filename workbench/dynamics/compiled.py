@@ -22,7 +22,12 @@ import math
 import numpy as np
 
 from workbench.dynamics.laws._jit import HAVE_NUMBA, njit
-from workbench.dynamics.laws.guidance import guide_patch_forces
+from workbench.dynamics.laws.guidance import (
+    guide_patch_forces,
+    land_contact_force,
+    land_contact_friction,
+    share_to_patches,
+)
 
 # indices of the scalar parameter vector
 (
@@ -76,8 +81,10 @@ from workbench.dynamics.laws.guidance import guide_patch_forces
     SML,
     SG,
     SUF,
+    GEXP,
+    MUG,
     NPAR,
-) = range(51)
+) = range(53)
 
 
 def pack_parameters(model) -> dict:
@@ -104,6 +111,7 @@ def pack_parameters(model) -> dict:
     P[PFRIC] = 1.0 if L.pocket_friction else 0.0
     P[ETA], P[GW], P[GC], P[GR] = L.eta, L.guide_width, L.guide_clearance, L.guide_radius
     P[EPSM], P[KG], P[CG] = L.guide_eps_max, L.K_guide, L.c_guide
+    P[GEXP], P[MUG] = L.guide_exponent, L.mu_guide
     P[DRAG] = 1.0 if L.drag else 0.0
     P[CD], P[RHO], P[ETAM] = L.drag_cd, L.drag_density, L.eta_mixture
     P[CDRAG] = 1.0 if L.cage_drag else 0.0
@@ -318,12 +326,11 @@ def rhs_kernel(
     psi_dot = (ex * vyg - ey * vxg) / (eg * eg)
     epsm = P[EPSM]
     weff = w_i + w_c - 2.0 * psi_dot
-    pen = eg - epsm * C
-    closed_r = 0.0
-    if pen > 0.0:
-        closed_r = -P[KG] * pen
-        if P[CG] != 0.0:
-            closed_r -= P[CG] * min(1.0, pen / P[RAMP]) * e_dot
+    Qg = land_contact_force(eg - epsm * C, e_dot, P[KG], P[GEXP], P[CG], P[RAMP])
+    closed_r = -Qg
+    # land friction on the cage at the contact point (psi + pi), along -e_t of psi
+    fric = land_contact_friction(Qg, P[MUG], w_i, w_c, P[GR] + C, P[VS])
+    Mdrag += fric * (P[GR] + C)
     Fr_g = closed_r
     Ft_g = 0.0
     eh = min(eg / C, epsm)
@@ -344,9 +351,21 @@ def rhs_kernel(
         guide_patch_forces(
             Fgx, Fgy, math.atan2(ey, ex), eh, eps_dot, weff, Pc, closed_r, th, ga, gp
         )
+        if fric != 0.0:
+            cth, sth = math.cos(th), math.sin(th)
+            ffx, ffy = fric * ery, -fric * erx
+            share_to_patches(
+                math.atan2(ey, ex) + math.pi - th,
+                cth * ffx + sth * ffy,
+                -sth * ffx + cth * ffy,
+                ga,
+                gp,
+            )
         for g in range(ng):
             for k in range(n):
                 Qq[k] += gm[g, 0, k] * gp[g, 0] + gm[g, 1, k] * gp[g, 1]
+    Fgx += fric * ery
+    Fgy -= fric * erx
     # rings
     dy[m_] = (Fi_x - Fgx + P[LX]) / P[MI] + P[GX]
     dy[m_ + 1] = (Fi_y - Fgy + P[LY]) / P[MI] + P[GY]

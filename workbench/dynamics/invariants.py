@@ -15,7 +15,7 @@ class ModelInvariants:
 
         Kinetic: rollers 1/2 m (r'^2 + r^2 phi'^2) + 1/2 J psi'^2, rings 1/2 m v^2, cage
         ``CageBody.energy``. Elastic: every Hertz contact K delta^(n+1)/(n+1), the housing
-        spring 1/2 k x_o^2, the closed-film guide penalty 1/2 k_g pen^2. Potential of the
+        spring 1/2 k x_o^2, the closed-film land contact k_g pen^(n+1)/(n+1). Potential of the
         constant load and gravity: -F.x.
         """
         lay, L = self.layout, self.laws
@@ -39,7 +39,8 @@ class ModelInvariants:
         e = math.hypot(*(xc - xi))
         pen = e - L.guide_eps_max * L.guide_clearance
         if pen > 0:
-            E += 0.5 * L.K_guide * pen**2
+            ng = L.guide_exponent + 1.0
+            E += L.K_guide * pen**ng / ng
         E -= self.load @ xi
         E -= self.gravity @ (
             self.inner_mass * xi
@@ -59,6 +60,7 @@ class ModelInvariants:
         L.pocket_friction = False
         L.damping_law = "linear_ramp"
         L.c_race = L.c_pocket = L.c_guide = 0.0
+        L.mu_guide = 0.0
         L.drag = False
         L.cage_drag = False
         L.eta = 0.0

@@ -52,10 +52,17 @@ from workbench.dynamics.laws.contact import (
     bearing_contact_stiffnesses,
 )
 from workbench.dynamics.laws.drag import cage_drag_torque, roller_drag, roller_spin_drag_torque
-from workbench.dynamics.laws.guidance import guide_patch_forces, short_bearing_guide
+from workbench.dynamics.laws.guidance import (
+    guide_patch_forces,
+    land_contact_force,
+    land_contact_friction,
+    share_to_patches,
+    short_bearing_guide,
+)
 from workbench.dynamics.parameters import (
     ContactLaws,
     basic_static_load_rating_cylindrical,
+    guide_contact_laws,
     guide_land_layout,
     ring_mass,
 )
@@ -167,8 +174,7 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
             n_lands=n_lands,
             guide_clearance=c.guide_clearance_mm * mm,
             guide_radius=c.guide_land_diameter_mm * mm / 2.0,
-            guide_eps_max=opts.guide_eps_max,
-            K_guide=opts.guide_contact_stiffness_n_m,
+            **guide_contact_laws(cfg, n_lands, land_width),
             c_guide=opts.guide_contact_damping_ns_m,
             drag=opts.drag_law != "none",
             drag_cd=opts.drag_coefficient,
@@ -418,8 +424,9 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
         sec. 2.2.3): ``laws.guidance.short_bearing_guide`` with the cage as the guided
         member, e = R_c - O_i, the whirl and squeeze terms included, summed over the
         ``n_lands`` lands (the force scales with the land width cubed, so two lands of
-        2.35 mm carry 1/4 of one of 4.7 mm); a linear penalty when the film closes
-        (eps > eps_max) plus a ramped penalty damping. The drag torque is the guide film's
+        2.35 mm carry 1/4 of one of 4.7 mm). Beyond eps_max the film is frozen and the bore
+        bears on the lands (``dynamics.guide_contact``: a Hertz line contact with Coulomb
+        friction at the contact point, or the former linear penalty; ramped damping). The drag torque is the guide film's
         Couette shear (``laws.drag.cage_drag_torque``) over the total land width. The inner
         ring receives the reaction -F. For a flexible cage with bore patches the same film is
         distributed over the patches (``laws.guidance.guide_patch_forces``, cage frame), so
@@ -442,10 +449,13 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
         e_dot = (ex * vx + ey * vy) / e
         psi_dot = (ex * vy - ey * vx) / (e * e)
         w_eff = w_i + w_c - 2.0 * psi_dot
-        pen = e - L.guide_eps_max * C
-        closed_r = -L.K_guide * pen if pen > 0.0 else 0.0
-        if pen > 0.0 and L.c_guide:
-            closed_r -= L.c_guide * min(1.0, pen / self.laws.damping_ramp_m) * e_dot
+        Q = land_contact_force(
+            e - L.guide_eps_max * C, e_dot, L.K_guide, L.guide_exponent, L.c_guide, L.damping_ramp_m
+        )
+        closed_r = -Q
+        # friction at the contact point (angle psi + pi): +e_theta there is -e_t at psi
+        friction = land_contact_friction(Q, L.mu_guide, w_i, w_c, L.guide_radius + C, L.v_s)
+        M += friction * (L.guide_radius + C)
         Fr, Ft = closed_r, 0.0
         if L.eta > 0.0:
             Fh_r, Fh_t = short_bearing_guide(
@@ -454,6 +464,8 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
             Fr += L.n_lands * float(Fh_r)
             Ft += L.n_lands * float(Fh_t)
         F = np.array([Fr * erx - Ft * ery, Fr * ery + Ft * erx])
+        # the land friction on the cage, -friction e_t (see above), kept apart for the patches
+        F_fric = np.array([friction * ery, -friction * erx])
         patches = None
         cage = self.cage
         if cage.n_guide_patches and cage.n_modes and not self.freeze_modes:
@@ -472,7 +484,15 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
                 cage.guide_angles,
                 patches,
             )
-        return F, M, patches
+            if friction != 0.0:
+                share_to_patches(
+                    math.atan2(ey, ex) + math.pi - theta_c,
+                    math.cos(theta_c) * F_fric[0] + math.sin(theta_c) * F_fric[1],
+                    -math.sin(theta_c) * F_fric[0] + math.cos(theta_c) * F_fric[1],
+                    cage.guide_angles,
+                    patches,
+                )
+        return F + F_fric, M, patches
 
     # ---------------------------------------------------------------- right-hand side
     def roller_kinematics(self, y):

@@ -12,18 +12,24 @@ from dataclasses import dataclass
 import numpy as np
 
 from workbench.dynamics.laws.contact import (
+    CONTACT_STIFFNESS,
+    HERTZ_LINE_EXPONENT,
     hertz_line_contact,
     hunt_crossley_contact,
     linear_ramp_damping,
+    scale_stiffness_to_materials,
 )
+from workbench.dynamics.laws.guidance import film_limit_eps
 from workbench.dynamics.laws.traction import ROLLING_SPEED_LAWS, TRACTION_LAWS
 from workbench.dynamics.quasistatic import (
     static_load_rating_c0r as basic_static_load_rating_cylindrical,
 )
+from workbench.errors import ConfigError
 
 __all__ = [
     "ContactLaws",
     "basic_static_load_rating_cylindrical",
+    "guide_contact_laws",
     "guide_land_layout",
     "ring_mass",
 ]
@@ -46,6 +52,49 @@ def guide_land_layout(cfg) -> tuple[int, float]:
     if cfg.dynamics.guide_lands == "side_beams" and c.n_pockets:
         return 2, c.side_beam_thickness_mm * 1e-3
     return 1, c.guide_land_width_mm * 1e-3
+
+
+def guide_contact_laws(cfg, n_lands: int, land_width: float) -> dict[str, float]:
+    """The cage-on-land closure of ``dynamics.guide_contact`` as ContactLaws fields.
+
+    "hertz": eps_max = 1 - Lambda_min sigma / C (``laws.guidance.film_limit_eps``); the
+    stiffness of the bore on the lands is ``n_lands`` line contacts of ``land_width`` with
+    the configured race law (Palmgren by default) scaled to E*(cage, ring materials) as the
+    roller-pocket contact, exponent 10/9; friction ``guide_contact_friction``.
+    "penalty": ``guide_eps_max``, the linear ``guide_contact_stiffness_n_m``, no friction.
+    Returns guide_eps_max, K_guide, guide_exponent, mu_guide.
+    """
+    opts = cfg.dynamics
+    if opts.guide_contact == "penalty":
+        return dict(
+            guide_eps_max=opts.guide_eps_max,
+            K_guide=opts.guide_contact_stiffness_n_m,
+            guide_exponent=1.0,
+            mu_guide=0.0,
+        )
+    C = cfg.cage.guide_clearance_mm * 1e-3
+    try:
+        eps_max = film_limit_eps(
+            C,
+            opts.guide_roughness_cage_um * 1e-6,
+            opts.guide_roughness_land_um * 1e-6,
+            opts.guide_film_parameter_min,
+        )
+    except ValueError as exc:
+        raise ConfigError(
+            "dynamics.guide_film_parameter_min",
+            opts.guide_film_parameter_min,
+            f"with the guide roughnesses gives {exc}",
+        ) from None
+    K_one = float(CONTACT_STIFFNESS[opts.contact_stiffness](land_width))
+    ring, cage = cfg.ring_material, cfg.cage_material
+    K_land = float(scale_stiffness_to_materials(K_one, ring.E, ring.nu, cage.E, cage.nu))
+    return dict(
+        guide_eps_max=eps_max,
+        K_guide=n_lands * K_land,
+        guide_exponent=HERTZ_LINE_EXPONENT,
+        mu_guide=opts.guide_contact_friction,
+    )
 
 
 @dataclass
@@ -74,9 +123,11 @@ class ContactLaws:
     n_lands: int
     guide_clearance: float
     guide_radius: float
-    guide_eps_max: float
-    K_guide: float  # N/m, closed film
+    guide_eps_max: float  # where the film ends (dynamics.guide_contact)
+    K_guide: float  # N/m^guide_exponent, the bore on its lands once the film has closed
     c_guide: float
+    guide_exponent: float  # 10/9 (Hertz line contact) or 1 (penalty)
+    mu_guide: float  # Coulomb friction where the bore touches the land (0 for "penalty")
     # oil-air drag
     drag: bool
     drag_cd: float

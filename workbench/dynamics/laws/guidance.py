@@ -20,9 +20,21 @@ Turbomachinery Rotordynamics, Wiley 1993, ch. 3 (short-bearing forces with
 whirl and squeeze); the cavitated half of the film is fixed by the rotation
 (the usual pi-film approximation: with eps_dot < 0 the squeeze term can pull).
 
-Film closure: for eps >= eps_max the hydrodynamic part is frozen at eps_max and
-a stiff linear contact -k_c (e - eps_max C) e_r is added, so the force stays
-finite and continuous as the film closes.
+Film closure (``dynamics.guide_contact``): for eps >= eps_max the hydrodynamic part is
+frozen at eps_max and a contact force -Q e_r acts at the thinnest film, so the force
+stays finite and continuous as the film closes.
+* "hertz": eps_max = 1 - Lambda_min sigma / C (``film_limit_eps``), where the film
+  parameter Lambda = h_min / sigma, sigma = sqrt(Rq_1^2 + Rq_2^2), falls to the
+  full-film limit (Lambda_min = 3: Hamrock, Schmid & Jacobson, Fundamentals of Machine
+  Elements, 2004, sec. 8.7; Patir & Cheng, ASME J. Lubr. Technol. 100 (1978) 12).
+  Deeper, Q = K delta^(10/9) (``land_contact_force``): the bore on each land is a line
+  contact of the land width, with Palmgren's stiffness (Harris & Kotzalas 2007, eq. 6.54)
+  scaled to E*(brass, steel) as the pocket contact (``laws.contact``); the asperity
+  layer Lambda_min sigma is taken into the approach (delta counts from h = h_lim, not
+  from h = 0: a stiffer contact by at most that layer, 2.5 um by default). The bore
+  slides on the land at R (omega_land - omega_cage): Coulomb friction mu Q
+  (``land_contact_friction``) acts on the cage at the contact point.
+* "penalty": eps_max given, Q = k_c (e - eps_max C), no friction (the former closure).
 
 SI units: e, C, R, L in m; eta in Pa s; angular speeds in rad/s; forces in N.
 """
@@ -75,6 +87,53 @@ def short_bearing_guide(
     return F_r, F_t
 
 
+def film_limit_eps(clearance: float, rq_1: float, rq_2: float, film_parameter: float) -> float:
+    """Eccentricity ratio at which the full film ends: eps_max = 1 - Lambda sigma / C.
+
+    The minimum film thickness of the journal is h_min = C (1 - eps); asperities begin to
+    carry load when h_min = Lambda sigma with sigma = sqrt(Rq_1^2 + Rq_2^2) the composite
+    roughness (Hamrock, Schmid & Jacobson 2004, sec. 8.7). clearance C, Rq_1, Rq_2 [m];
+    film_parameter Lambda [-]. Raises ValueError when the limit leaves no film (h_lim >= C).
+    """
+    h_lim = film_parameter * math.hypot(rq_1, rq_2)
+    if not h_lim < clearance:
+        raise ValueError(
+            f"minimum film thickness {h_lim * 1e6:.3g} um (Lambda x composite roughness) is not "
+            f"below the guide clearance {clearance * 1e6:.3g} um"
+        )
+    return 1.0 - h_lim / clearance
+
+
+@njit
+def land_contact_force(pen, pen_dot, K, exponent, c, ramp):
+    """Normal force [N] of the cage bore on its land, >= 0: K pen^n plus ramped damping.
+
+    pen = e - eps_max C [m] (> 0 when the film has closed), pen_dot = de/dt [m/s]; K [N/m^n],
+    n = 10/9 (Hertz line contact, "hertz") or 1 ("penalty"); c [N s/m] ramped in over the
+    first ``ramp`` m of approach (``contact.linear_ramp_damping``). Zero for pen <= 0.
+    """
+    if pen <= 0.0:
+        return 0.0
+    Q = K * pen**exponent
+    if c != 0.0:
+        Q += c * min(1.0, pen / ramp) * pen_dot
+    return max(Q, 0.0)
+
+
+@njit
+def land_contact_friction(Q, mu, omega_land, omega_cage, radius, v_reg):
+    """Tangential friction [N] on the cage at its contact with the land, along +e_theta there.
+
+    The land surface moves at radius * omega_land, the bore at radius * omega_cage; the
+    friction on the cage follows the land's relative motion: F = mu Q tanh(v / v_reg),
+    v = radius (omega_land - omega_cage) (a regularised Coulomb law; v_reg [m/s] the
+    regularisation speed, the stepped law's v_s). Positive F accelerates the cage.
+    """
+    if Q == 0.0 or mu == 0.0:
+        return 0.0
+    return mu * Q * math.tanh(radius * (omega_land - omega_cage) / v_reg)
+
+
 # ---------------------------------------------------------------- the film on the flexible cage
 # Quadrature points of the active (pressurised) half-film for the patch distribution.
 FILM_SAMPLES = 96
@@ -105,7 +164,7 @@ def short_bearing_angular_pressure(theta, eps, eps_dot, omega_eff):
 
 
 @njit
-def _share_to_patches(alpha, fx, fy, patch_angles, out):
+def share_to_patches(alpha, fx, fy, patch_angles, out):
     """Add the force (fx, fy) acting at the bore angle alpha (cage frame) to the two patches
     whose centres bracket alpha, in proportion to the angular distance (linear hat functions
     on the sorted patch angles: consistent lumping, continuous as the load moves)."""
@@ -170,7 +229,7 @@ def guide_patch_forces(
             sx += fx
             sy += fy
             # to the cage frame
-            _share_to_patches(
+            share_to_patches(
                 a - theta_cage, ct * fx + st * fy, -st * fx + ct * fy, patch_angles, out
             )
     if closed_r != 0.0:
@@ -178,7 +237,7 @@ def guide_patch_forces(
         fx, fy = -closed_r * math.cos(a), -closed_r * math.sin(a)
         sx += fx
         sy += fy
-        _share_to_patches(a - theta_cage, ct * fx + st * fy, -st * fx + ct * fy, patch_angles, out)
+        share_to_patches(a - theta_cage, ct * fx + st * fy, -st * fx + ct * fy, patch_angles, out)
     # residual of the quadrature, in proportion to |patch load|
     rx, ry = Fx - sx, Fy - sy
     if rx == 0.0 and ry == 0.0:
@@ -188,7 +247,7 @@ def guide_patch_forces(
     for k in range(G):
         total += math.hypot(out[k, 0], out[k, 1])
     if total == 0.0:
-        _share_to_patches(psi + math.pi - theta_cage, rbx, rby, patch_angles, out)
+        share_to_patches(psi + math.pi - theta_cage, rbx, rby, patch_angles, out)
         return
     for k in range(G):
         w = math.hypot(out[k, 0], out[k, 1]) / total
