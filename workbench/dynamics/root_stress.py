@@ -11,7 +11,9 @@ omega, and keeps the von Mises and maximum principal stress (max over the root e
 the signed opening stress n.sigma.n normal to the crack plane (at the root element of
 largest |opening|), the cage angle, and a running maximum. Impacts last ~15 us, so a 20 kHz
 output alone sees about a third of them (issue 11); the integrator's steps, which resolve
-the contacts, see them all.
+the contacts, see them all. The per-step evaluation itself (forces from the compiled
+right-hand side, candidate elements, the bound for the others, the measures) is compiled:
+``root_stress_kernel``.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import numpy as np
 
 from workbench.contracts import RootStressSteps
 from workbench.dynamics.laws._jit import njit
+from workbench.errors import ConfigError
 from workbench.fe.stress import von_mises
 
 
@@ -143,22 +146,12 @@ class RootStressOperator:
         c_res = np.asarray(reduced.root_stress_centrifugal_residual, dtype=float)[..., None]
         self.B = np.ascontiguousarray(np.concatenate((psi, s_res, c_res), axis=2))
         self.n_elements, self.n_modes, self.n_interfaces = k, n, r
-        # von Mises is the seminorm vm(s) = |M s|_2 (M = Q^(1/2) of the quadratic form); a
-        # change dx of x moves an element's von Mises by at most L_e |W dx|_2 with
-        # L_e = |M B_e W^-1|_F (Cauchy-Schwarz); W_j = max_e |M B_e[:, j]| balances the units
+        # von Mises is the seminorm vm(s) = |M s|_2 (M = Q^(1/2) of the quadratic form); the
+        # bound of the per-step evaluation (root_stress_kernel) measures a change of x in the
+        # units W_j = max_e |M B_e[:, j]|
         MB = np.einsum("ij,kjm->kim", _VM_ROOT, self.B)
         col = np.sqrt(np.einsum("kim,kim->km", MB, MB))  # (k, m) |M B_e[:, j]|
         self.W = np.maximum(col.max(axis=0), 1e-300)
-        # per block of x (modes, each interface node, spin): L_e,b >= |M B_e,b W_b^-1|_F, so
-        # vm_e(x) <= vm_e(x0) + sum_b L_e,b |W_b (x - x0)_b|
-        scaled = (col / self.W) ** 2
-        bounds = [0, n] + [n + 3 * (i + 1) for i in range(r)] + [n + 3 * r + 1]
-        self.blocks = np.asarray(bounds)
-        self.lipschitz = np.sqrt(np.add.reduceat(scaled, self.blocks[:-1], axis=1))  # (k, nb)
-
-    def block_norms(self, dx: np.ndarray) -> np.ndarray:
-        """|W_b dx_b| of each block of x (see ``lipschitz``)."""
-        return np.sqrt(np.add.reduceat((self.W * dx) ** 2, self.blocks[:-1]))
 
     @classmethod
     def of(cls, reduced):
@@ -178,43 +171,34 @@ class RootStressOperator:
         return B @ x
 
 
-# A revolution's level restarts this much [rad] before the boundary the post stage will find
-# (it interpolates the angle at settle_s; the recorder sees the first step after it): an
-# early restart only lowers the level, so the per-revolution maxima stay exact.
-_REVOLUTION_MARGIN_RAD = 0.05
-# elements per group of the bound check (``RootStressRecorder._full``)
-_GROUP = 64
-
-
 class RootStressRecorder:
     """``on_step`` callback of ``integrate``: the root stress of every accepted step.
 
-    Small root regions (at most ``n_candidates`` elements) are evaluated whole at every step.
-    Larger ones (8739 elements on the 1.5 mm mesh, 3952 of them touching the crack front)
-    are evaluated at every step on ``n_candidates`` candidate elements, chosen among the
-    ``front`` elements (default ``reduced.root_front_mask``: where the reduction found the
-    maxima of von Mises, |opening| and max principal of random load combinations; slow
-    verify case ``reduction.front_elements_hold_the_max``) as the hottest of the last full
-    evaluation at state x0, with one fused float64 product. Every other element obeys the
-    bound vm_e(x) <= vm_e(x0) + sum_b L_e,b |W_b (x - x0)_b| over the blocks b of x (the
-    modes, each interface node, the spin; von Mises is a seminorm:
-    ``RootStressOperator.lipschitz``). The bound is checked against the *level*
-    max(candidates' maximum at this step, largest value recorded so far in this cage
-    revolution), first with the maxima of vm_e(x0) and L_e,b taken separately (a few
-    flops), then per element; the elements whose bound exceeds the level are evaluated
-    exactly and join the candidates (``partial_evaluations``), or, when there are more than
-    ``max_suspects`` of them (or the candidates would exceed ``n_candidates + max_suspects``),
-    all elements are, and the candidates are re-selected (``full_evaluations``; ``off_front_maxima`` counts the steps whose maximum lay
-    on an element outside the candidates).
+    With a ``RootStressOperator`` (a ReducedCage) the step is evaluated in compiled code
+    (``root_stress_kernel.record_step``): the interface forces of the step from the compiled
+    right-hand side at the accepted state itself (``model.compiled``; else
+    ``model.interface_forces``), the exact stress of ``n_candidates`` candidate elements
+    (first the hottest of the ``front`` elements, default ``reduced.root_front_mask``: where
+    the reduction found the maxima of von Mises, |opening| and max principal of random load
+    combinations), and for every other root element a rigorous bound (von Mises is a
+    seminorm of x = [q, f, omega^2]; groups of elements with their own anchor states,
+    ``root_stress_kernel``); the groups whose bound reaches the *level* are evaluated
+    exactly (``partial_evaluations`` steps, ``group_evaluations`` groups) and an evaluated
+    element hotter than every candidate replaces the coolest candidate
+    (``off_front_maxima`` counts those steps). Root regions of at most ``n_candidates``
+    elements are evaluated whole at every step. The level is max(candidates' maximum at
+    this step, largest value recorded so far in this cage revolution), revolutions counted
+    from ``settle_s`` as ``post.statistics.revolution_boundaries`` counts them (before
+    ``settle_s``: the running maximum of the run).
 
     What is exact: the recorded von Mises value of a step is the maximum over *all* root
     elements whenever that maximum reaches the largest value recorded so far in its cage
-    revolution (revolutions counted from ``settle_s`` as ``post.statistics.
-    revolution_boundaries`` does; before ``settle_s`` the level is the running maximum of the
-    run). Hence the running maximum, its time, the tensor at it and every per-revolution
-    maximum (and its time) are exact over all root elements; at the other steps the value is
-    the maximum over the candidates and the evaluated suspects, a lower bound. The maximum
-    principal and opening stress are taken over the same evaluated elements.
+    revolution. Hence the running maximum, its time, the tensor at it and every
+    per-revolution maximum (and its time) are exact over all root elements; at the other
+    steps the value is the maximum over the candidates and the evaluated groups, a lower
+    bound. The maximum principal and opening stress are taken over the same evaluated
+    elements. Without an operator (``reduced.root_stress`` only, e.g. ``SyntheticRingCage``)
+    every step calls ``reduced.root_stress``.
     """
 
     def __init__(
@@ -223,10 +207,12 @@ class RootStressRecorder:
         reduced,
         settle_s: float = 0.0,
         t_offset: float = 0.0,
-        n_candidates: int = 48,
+        n_candidates: int = 16,
         front: np.ndarray | None = None,
-        max_suspects: int = 256,
+        **bound_options,
     ):
+        from workbench.dynamics.root_stress_kernel import StepEvaluator
+
         self.model, self.reduced = model, reduced
         self._sigma = reduced.root_stress
         self._normal = crack_normal_of(reduced)
@@ -241,13 +227,13 @@ class RootStressRecorder:
         self._rows: list[tuple[float, float, float, float, float]] = []
         self.max_pa = -math.inf
         self.t_of_max_s = math.nan
-        self._tensor_at_max = self._x_at_max = self._x_last = None
+        self._tensor_at_max = self._x_at_max = None
         self.wall_s = 0.0  # time spent in the per-step evaluation (benchmark)
         self.operator = RootStressOperator.of(reduced)
         k = self.operator.n_elements if self.operator is not None else 0
         self.n_candidates = int(n_candidates)
-        self._subset = self.operator is not None and k > self.n_candidates
-        self.max_suspects = int(max_suspects)
+        if self.n_candidates < 1:
+            raise ConfigError("n_candidates", n_candidates, "must be >= 1")
         if front is None:
             front = getattr(reduced, "root_front_mask", None)
         pool = np.ones(k, dtype=bool)
@@ -263,23 +249,71 @@ class RootStressRecorder:
             if pool.sum() < min(self.n_candidates, k):  # too few: fill from all elements
                 pool[:] = True
         self._pool = pool
-        self.candidates = None
-        self.full_evaluations = 0
-        self.partial_evaluations = 0
-        self.off_front_maxima = 0
-        self.misses = 0
-        if self._subset:
-            m = self.operator.B.shape[2]
-            self._B2 = self.operator.B.reshape(-1, m)  # (6k, m), one gemv per evaluation
-        # the level of the current revolution (see the class docstring)
-        self._level = -math.inf
-        self._angle_ref = None
-        self._revolution = -1
+        self._subset = self.operator is not None and k > self.n_candidates
+        self._fast = None
+        if self.operator is not None:
+            comp = getattr(model, "compiled", None)
+            cage = getattr(model, "cage", None)
+            rows = None
+            if comp is not None and cage is not None:
+                # the compiled kernel's wall/patch force array, in its row order
+                guide = cage.guide_index if cage.n_guide_patches else np.zeros(0, dtype=int)
+                rows = np.concatenate(
+                    (cage.wall_index["plus"], cage.wall_index["minus"], guide)
+                ).astype(int)
+            self._comp = comp if rows is not None else None
+            self._fast = StepEvaluator(
+                self.operator,
+                self.operator.n_modes,
+                self._q.start,
+                self._w,
+                self._normal,
+                self.settle_s,
+                pool,
+                self.n_candidates,
+                force_rows=rows,
+                **bound_options,
+            )
+            if self._comp is not None:
+                self._dy = np.empty(lay.size)
 
     @property
     def front(self) -> np.ndarray | None:
         """The elements among which the candidates are chosen (indices), None when all are."""
         return None if self._pool.all() else np.flatnonzero(self._pool)
+
+    @property
+    def candidates(self) -> np.ndarray | None:
+        """The elements evaluated at every step (indices of the root elements)."""
+        if self._fast is None or not self._fast.ready or not self._subset:
+            return None
+        return self._fast.candidates
+
+    def _count(self, which: str) -> int:
+        from workbench.dynamics import root_stress_kernel as rk
+
+        if self._fast is None:
+            return 0
+        return int(self._fast.cnt[getattr(rk, which)])
+
+    @property
+    def full_evaluations(self) -> int:
+        """Evaluations of every root element (the first step)."""
+        return int(self._fast is not None and self._fast.ready and self._subset)
+
+    @property
+    def partial_evaluations(self) -> int:
+        """Steps at which groups of elements outside the candidates were evaluated."""
+        return self._count("CNT_STEPS_WITH_GROUPS")
+
+    @property
+    def group_evaluations(self) -> int:
+        return self._count("CNT_GROUP_EVALUATIONS")
+
+    @property
+    def off_front_maxima(self) -> int:
+        """Steps whose maximum lay on an element outside the candidates."""
+        return self._count("CNT_OFF_CANDIDATES")
 
     def stress(self, t: float, y: np.ndarray) -> np.ndarray:
         """(k, 6) root stress [Pa] of state y (Psi q + S_res f + omega^2 sigma_cf,res)."""
@@ -299,134 +333,66 @@ class RootStressRecorder:
         the whole region fits in ``HISTORY_BYTES``, else the candidates (the hottest) and the
         element of the running maximum (the dataset's ``root_element`` coordinate names them)."""
         k = self.operator.n_elements if self.operator is not None else 0
-        if not self._subset or self.candidates is None or n_samples * k * 48 <= HISTORY_BYTES:
+        cands = self.candidates
+        if cands is None or n_samples * k * 48 <= HISTORY_BYTES:
             return None
-        idx = set(self.candidates.tolist())
-        if (
-            self.tensor_at_max is not None
-            and self.tensor_at_max.shape[0] == self.operator.n_elements
-        ):
+        idx = set(cands.tolist())
+        if self._x_at_max is not None:
             idx.add(int(np.argmax(von_mises(self.tensor_at_max))))
         return np.array(sorted(idx))
 
-    def _full(self, x, dx=None) -> np.ndarray:
-        op = self.operator
-        sig_all = (self._B2 @ x).reshape(-1, 6)
-        vm_all = von_mises(sig_all)
-        # candidates, among the front: the hottest, and those that could be hottest after a
-        # change like the last one (vm + L dx with the block changes dx that forced this)
-        pool_vm = np.where(self._pool, vm_all, -np.inf)
-        n_pool = int(self._pool.sum())
-        half = min(max(self.n_candidates // 2, 1), n_pool)
-        hottest = np.argpartition(pool_vm, -half)[-half:]
-        rest = min(self.n_candidates - half, n_pool - half)
-        if dx is not None and rest > 0:
-            score = np.where(self._pool, vm_all + op.lipschitz @ dx, -np.inf)
-            score[hottest] = -np.inf
-            hottest = np.r_[hottest, np.argpartition(score, -rest)[-rest:]]
-        if self.candidates is not None and vm_all.max() > vm_all[self.candidates].max() * (
-            1 + 1e-12
-        ):
-            self.misses += 1
-        self.candidates = np.sort(hottest)
-        m = op.B.shape[2]
-        self._B_candidates = np.ascontiguousarray(op.B[self.candidates]).reshape(-1, m)
-        others = np.ones(vm_all.size, dtype=bool)
-        others[self.candidates] = False
-        # the bound of every element outside the candidates: vm_e(x) <= V0 + L |W (x - x0)|
-        # in groups of _GROUP elements sorted by vm_e(x0), with the group maxima of vm_e(x0)
-        # and L_e,b: a group bound below the level clears its elements without their rows
-        self._x0 = x.copy()
-        out = np.flatnonzero(others)
-        out = out[np.argsort(-vm_all[out], kind="stable")]
-        self._others = out
-        self._vm_out, self._l_out = vm_all[out], np.ascontiguousarray(op.lipschitz[out])
-        self._vm_out_max, self._l_out_max = float(self._vm_out.max()), self._l_out.max(axis=0)
-        starts = np.arange(0, out.size, _GROUP)
-        self._g_vm = np.maximum.reduceat(self._vm_out, starts)
-        self._g_l = np.ascontiguousarray(np.maximum.reduceat(self._l_out, starts, axis=0))
-        self.full_evaluations += 1
-        return sig_all
+    def _step_fast(self, t: float, y: np.ndarray, t_rec: float, angle: float) -> np.ndarray:
+        from workbench.dynamics import root_stress_kernel as rk
 
-    def _step_stress(self, t, y) -> np.ndarray:
-        if not self._subset:
-            return self.stress(t, y)
-        op = self.operator
-        x = op.vector(y[self._q], self.model.interface_forces(t, y), float(y[self._w]))
-        self._x_last = x
-        if self.candidates is None:  # first step: every element, exactly
-            return self._full(x)
-        sig = (self._B_candidates @ x).reshape(-1, 6)
-        vm = stress_measures(sig, None)[0]
-        level = max(vm, self._level)
-        dx = op.block_norms(x - self._x0)
-        # cheap bound first (maxima taken separately), then the per-element one
-        if self._vm_out_max + float(self._l_out_max @ dx) <= level:
-            return sig
-        groups = np.flatnonzero(self._g_vm + self._g_l @ dx > level)
-        if groups.size == 0:
-            return sig
-        rows = (groups[:, None] * _GROUP + np.arange(_GROUP)).ravel()
-        rows = rows[rows < self._others.size]
-        bound = self._vm_out[rows] + self._l_out[rows] @ dx
-        pos = rows[bound > level]
-        suspects = self._others[pos]
-        n_cand = self.candidates.size
-        if suspects.size > self.max_suspects or n_cand + suspects.size > self.max_suspects + (
-            self.n_candidates
-        ):  # many: evaluate all, new candidates
-            sig_all = self._full(x, dx)
-            if float(von_mises(sig_all).max()) > vm * (1 + 1e-12):
-                self.off_front_maxima += 1
-            return sig_all
-        if suspects.size:  # few: evaluate them exactly and make them candidates
-            m = op.B.shape[2]
-            B_sus = op.B[suspects].reshape(-1, m)
-            s_sus = (B_sus @ x).reshape(-1, 6)
-            self.partial_evaluations += 1
-            if np.any(von_mises(s_sus) > vm):
-                self.off_front_maxima += 1
-            sig = np.concatenate((sig, s_sus))
-            self.candidates = np.r_[self.candidates, suspects]
-            self._B_candidates = np.concatenate((self._B_candidates, B_sus))
-            # off the bound (the stale group maxima stay upper bounds)
-            self._vm_out[pos], self._l_out[pos] = -np.inf, 0.0
-        return sig
-
-    def _update_level(self, t: float, angle: float, vm: float) -> None:
-        """The level of the bound check: the running max of the run before ``settle_s``, then
-        the largest value recorded in the current cage revolution (see the class docstring)."""
-        if t >= self.settle_s:
-            if self._angle_ref is None:
-                self._angle_ref = angle
-            turned = abs(angle - self._angle_ref) + _REVOLUTION_MARGIN_RAD
-            rev = int(math.floor(turned / (2.0 * math.pi)))
-            if rev > self._revolution:
-                self._revolution, self._level = rev, -math.inf
-        self._level = max(self._level, vm)
+        ev = self._fast
+        y = np.ascontiguousarray(y, dtype=float)
+        if not y.flags.writeable:  # CVODE's read-only view: one numba specialisation only
+            y = y.copy()
+        comp = self._comp
+        if comp is not None:
+            if not ev.ready:
+                comp.rhs(t, y, out=self._dy, interface_out=ev.F)
+                ev.start(ev.x_of(y, ev.F))
+                out = ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+                ev.cnt[rk.CNT_GROUP_EVALUATIONS] = ev.cnt[rk.CNT_STEPS_WITH_GROUPS] = 0
+                return out
+            return ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+        f = np.asarray(self.model.interface_forces(t, y), dtype=float)[:, : ev.force_shape[1]]
+        f = np.ascontiguousarray(f)
+        if not ev.ready:
+            ev.start(ev.x_of(y, f))
+            out = ev.step(y, f, t_rec, angle)
+            # the first step's groups belong to the evaluation of every element
+            ev.cnt[rk.CNT_GROUP_EVALUATIONS] = ev.cnt[rk.CNT_STEPS_WITH_GROUPS] = 0
+            return out
+        return ev.step(y, f, t_rec, angle)
 
     def __call__(self, t: float, y: np.ndarray) -> None:
         start = time.perf_counter()
-        sig = self._step_stress(t, y)
-        if sig.size == 0:
-            return
-        vm, s1, op = stress_measures(sig, self._normal)
         angle = float(y[self._th])
         t_rec = t + self.t_offset
-        if self._subset:
-            self._update_level(t_rec, angle, vm)
+        if self._fast is not None:
+            out = self._step_fast(t, y, t_rec, angle)
+            vm, s1, op = float(out[0]), float(out[1]), float(out[2])
+            if vm > self.max_pa:
+                self._x_at_max = self._fast.x.copy()
+        else:
+            sig = self.stress(t, y)
+            if sig.size == 0:
+                return
+            vm, s1, op = stress_measures(sig, self._normal)
+            if vm > self.max_pa:
+                self._tensor_at_max = sig
         self.wall_s += time.perf_counter() - start
         self._rows.append((t_rec, vm, s1, op, angle))
         if vm > self.max_pa:
             self.max_pa, self.t_of_max_s = vm, t_rec
-            self._tensor_at_max = sig if not self._subset else None
-            self._x_at_max = self._x_last if self._subset else None
 
     @property
     def tensor_at_max(self) -> np.ndarray | None:
         """(k, 6) root stress of every root element at the running maximum."""
-        if self._subset and self._x_at_max is not None:
-            return self.operator.stress(self._x_at_max)
+        if self._x_at_max is not None:
+            return self.operator.stress(self._fast.full_x(self._x_at_max))
         return self._tensor_at_max
 
     @property
