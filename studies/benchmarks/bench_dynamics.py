@@ -69,9 +69,11 @@ def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
     from their caches), ``T`` simulated seconds from the quasi-static start; each basis is
     ``"N"`` (the lowest N modes), ``"<F>hz"`` (the modes below F Hz; the rest
     quasi-statically) or ``"default"`` (``cfg.dynamics``), each optionally ``@MS`` (its own
-    simulated milliseconds; the first basis is the named baseline of the ratios). Prints the integration wall time, the part of it spent in the per-step
-    root-stress evaluation (``root_stress_wall_s``), steps, full evaluations of the root region
-    and the running maximum, and the ratio of each basis's wall time to the first's.
+    simulated milliseconds; the first basis is the named baseline of the ratios). Prints the
+    integration wall time, the part of it spent in the per-step root-stress evaluation
+    (``root_stress_wall_s`` less the first step's set-up ``setup_s``, which ``integrate``
+    runs before its clock starts), steps, full and partial evaluations of the root region and
+    the running maximum, and the ratio of each basis's wall time to the first's.
     """
     import dataclasses
 
@@ -114,15 +116,19 @@ def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
         per_s = wall / T_b
         first = first or per_s
         k = rec.operator.n_elements if rec.operator is not None else 0
+        setup = float(getattr(rec, "setup_s", 0.0))
+        groups = f" ({rec.group_evaluations} groups)" if hasattr(rec, "group_evaluations") else ""
         front = rec.front.size if rec.front is not None else k
         print(
             f"basis {basis:>8} ({rec.operator.n_modes if rec.operator else '?'} modes):"
             f" {T_b * 1e3:g} ms in {wall:6.1f} s integration, {total:6.1f} s whole simulate"
             f" ({a['steps']} steps; wall per simulated s x{per_s / first:.2f} of the first);"
-            f" root stress {stress:6.1f} s = {100 * stress / wall:.1f} % of the integration"
-            f" ({rec.n_candidates} candidates among {front} front elements of {k},"
-            f" {rec.full_evaluations} full / {rec.partial_evaluations} partial evaluations,"
-            f" {rec.off_front_maxima} steps with the maximum off the candidates);"
+            f" root stress {stress - setup:6.2f} s at the steps ="
+            f" {100 * (stress - setup) / wall:.1f} % of the integration, + {setup:.2f} s at the"
+            f" first step (before the integration's clock starts;"
+            f" {rec.n_candidates} candidates among {front} front elements of {k},"
+            f" {rec.full_evaluations} full / {rec.partial_evaluations} partial evaluations"
+            f"{groups}, {rec.off_front_maxima} steps with the maximum off the candidates);"
             f" max {rec.max_pa * 1e-6:.2f} MPa at {rec.t_of_max_s * 1e3:.3f} ms",
             flush=True,
         )

@@ -229,6 +229,7 @@ class RootStressRecorder:
         self.t_of_max_s = math.nan
         self._tensor_at_max = self._x_at_max = None
         self.wall_s = 0.0  # time spent in the per-step evaluation (benchmark)
+        self.setup_s = 0.0  # of which the first step's (every element, the bound's data)
         self.operator = RootStressOperator.of(reduced)
         k = self.operator.n_elements if self.operator is not None else 0
         self.n_candidates = int(n_candidates)
@@ -250,7 +251,7 @@ class RootStressRecorder:
                 pool[:] = True
         self._pool = pool
         self._subset = self.operator is not None and k > self.n_candidates
-        self._fast = None
+        self._fast = self._comp = None
         if self.operator is not None:
             comp = getattr(model, "compiled", None)
             cage = getattr(model, "cage", None)
@@ -371,8 +372,23 @@ class RootStressRecorder:
         start = time.perf_counter()
         angle = float(y[self._th])
         t_rec = t + self.t_offset
+        ev, comp = self._fast, self._comp
+        if comp is not None and ev.ready:  # the common case, kept short
+            if not (y.flags.writeable and y.flags.c_contiguous):  # CVODE's read-only view
+                y = np.array(y, dtype=float)  # (one numba specialisation only)
+            out = ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+            vm = float(out[0])
+            if vm > self.max_pa:
+                self._x_at_max = ev.x.copy()
+                self.max_pa, self.t_of_max_s = vm, t_rec
+            self.wall_s += time.perf_counter() - start
+            self._rows.append((t_rec, vm, float(out[1]), float(out[2]), angle))
+            return
         if self._fast is not None:
+            first = not self._fast.ready
             out = self._step_fast(t, y, t_rec, angle)
+            if first:
+                self.setup_s = time.perf_counter() - start
             vm, s1, op = float(out[0]), float(out[1]), float(out[2])
             if vm > self.max_pa:
                 self._x_at_max = self._fast.x.copy()
