@@ -24,9 +24,15 @@ form). At every accepted integrator step ``record_step`` evaluates
       max_(e in g) vm_e(x) <= C_g + Lambda_g . D,   C_g = V_g + Lambda_g . d_g,   (2)
       D_b = |W_b (x - x_r)_b|,
 
-  clears most groups; a group that (2) does not clear is tested by (1) with its exact
-  distance, and when an element's bound (1) exceeds the level the whole group is evaluated
-  exactly and re-anchored at x (its bound is then tight again);
+  clears most groups (superblocks of groups first, with their maxima of C_g and
+  Lambda_g); a group that (2) does not clear is tested by (1) with its exact distance
+  (group maxima, then its elements by decreasing vm_e(x_g)), and when an element's bound
+  (1) exceeds the level the whole group is evaluated exactly and re-anchored at x (its
+  bound is then tight again). x_r moves to x when groups are flagged by (2) alone too
+  often; d_g then grows by D (triangle inequality) until the group's next exact distance;
+* the products skip the zero entries of x (the walls without contact: on average 59 of
+  the 74 interface nodes at a step of the N1013 1.5 mm run), with each group's and the
+  candidates' stress rows stored transposed;
 * the level the bounds are checked against: max(the candidates' von Mises at this step,
   the largest value recorded so far in this cage revolution), so that every step whose
   maximum over *all* root elements reaches its revolution's level is recorded exactly
@@ -133,18 +139,20 @@ def block_norms(x, x0, W, bstart, out):
         for j in range(bstart[b], bstart[b + 1]):
             d = W[j] * (x[j] - x0[j])
             acc += d * d
-        out[b] = math.sqrt(acc)
+        out[b] = math.sqrt(acc) if acc > 0.0 else 0.0  # most walls: no contact in either
 
 
 @njit_sum
-def matvec(A, r0, r1, x, out):
-    """out[: r1 - r0] = A[r0:r1] @ x (rows of a C-contiguous A, no copy)."""
-    m = x.size
-    for i in range(r0, r1):
-        acc = 0.0
-        for j in range(m):
-            acc += A[i, j] * x[j]
-        out[i - r0] = acc
+def sparse_matvec_t(AT, nz, nnz, x, out, rows):
+    """out[:rows] = A x over the nonzero entries nz[:nnz] of x, from A's transpose AT (m, >=
+    rows), C-contiguous: a zero entry of x (a wall without contact) costs no memory traffic."""
+    for i in range(rows):
+        out[i] = 0.0
+    for t in range(nnz):
+        j = nz[t]
+        xj = x[j]
+        for i in range(rows):
+            out[i] += xj * AT[j, i]
 
 
 @njit_sum
@@ -217,12 +225,13 @@ def _level_of_step(vm_c, st):
 
 @njit
 def record_step(
-    y, q0, w_index, F, A2, W, bstart, L, size, vm0, order, is_cand, xg, V, Lam, dg, C, Cs, Lams, xr,
-    cand, Bc, x, D, Dg, sbuf, normal, has_normal, st, cnt, out,
+    y, q0, w_index, F, A2, W, bstart, L, size, vm0, order, is_cand, xg, V, Lam, dg, C, Cs,
+    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out,
 ):  # fmt: skip
     """One accepted step (module docstring): x from y and the interface forces F (nf, c) in
-    the column order of A2 (6 k, m), the candidates, the bound, the measures. Writes (von
-    Mises, max principal, opening, position of the element of the maximum) to out."""
+    the column order of A2 ((G, m, 6 size): each group's stress rows, transposed), the
+    candidates (Bc (m, 6 n_cand), transposed), the bound, the measures. Writes (von Mises,
+    max principal, opening, position of the element of the maximum) to out."""
     k = vm0.size
     n_groups = V.size
     nf, c = F.shape
@@ -234,9 +243,14 @@ def record_step(
             x[n + c * i + j] = F[i, j]
     w = y[w_index]
     x[n + c * nf] = w * w
+    nnz = 0
+    for j in range(x.size):
+        if x[j] != 0.0:
+            nz[nnz] = j
+            nnz += 1
     # the candidates, exactly
     nc = int(st[ST_NCAND])
-    matvec(Bc, 0, 6 * nc, x, sbuf)
+    sparse_matvec_t(Bc, nz, nnz, x, sbuf, 6 * nc)
     vm_c = -1.0
     vm_cmin = math.inf
     i_cmin = 0
@@ -273,7 +287,12 @@ def record_step(
                 block_norms(x, xg[g], W, bstart, Dg)
                 slack = _dot(Lam[g], Dg)
                 if V[g] + slack <= thr:  # (1), group maxima
-                    st[ST_SPURIOUS] += 1.0  # only the distance to x_r flagged it
+                    # only the distance to x_r flagged it: its exact distance to x_r
+                    st[ST_SPURIOUS] += 1.0
+                    block_norms(xr, xg[g], W, bstart, Dg)
+                    for b in range(D.size):
+                        dg[g, b] = Dg[b]
+                    C[g] = V[g] + _dot(Lam[g], Dg)
                     continue
                 e0, e1 = g * size, min((g + 1) * size, k)
                 hit = False
@@ -289,7 +308,7 @@ def record_step(
                 if not hit:
                     continue
                 # evaluate the group exactly and re-anchor it at x
-                matvec(A2, 6 * e0, 6 * e1, x, sbuf)
+                sparse_matvec_t(A2[g], nz, nnz, x, sbuf, 6 * (e1 - e0))
                 for e in range(e0, e1):
                     vm, s1 = element_measures(sbuf, 6 * (e - e0), s1_max)
                     vm0[e] = vm
@@ -312,14 +331,14 @@ def record_step(
                 groups_done += 1
             super_maxima(s_, sb, C, Lam, Cs, Lams)
         if st[ST_SPURIOUS] > st[ST_RESET]:
-            # x_r moves to x: every group's distance to it, exactly
+            # x_r moves to x; each group's distance to it grows by at most D (triangle
+            # inequality; tightened when the group is next flagged)
             for j in range(x.size):
                 xr[j] = x[j]
             for g in range(n_groups):
-                block_norms(xr, xg[g], W, bstart, Dg)
                 for b in range(D.size):
-                    dg[g, b] = Dg[b]
-                C[g] = V[g] + _dot(Lam[g], Dg)
+                    dg[g, b] += D[b]
+                C[g] = V[g] + _dot(Lam[g], dg[g])
             for s_ in range(n_super):
                 super_maxima(s_, sb, C, Lam, Cs, Lams)
             st[ST_SPURIOUS] = 0.0
@@ -333,14 +352,20 @@ def record_step(
         cnt[CNT_OFF_CANDIDATES] += 1
         old = cand[i_cmin]
         g_old, g_new = old // size, best // size
-        matvec(A2, 6 * old, 6 * old + 6, xg[g_old], sbuf)
+        o_old = 6 * (old - g_old * size)
+        for r in range(6):
+            acc = 0.0
+            for j in range(x.size):
+                acc += A2[g_old, j, o_old + r] * xg[g_old, j]
+            sbuf[r] = acc
         vm0[old], _ = element_measures(sbuf, 0, math.inf)
         is_cand[old] = 0
         is_cand[best] = 1
         cand[i_cmin] = best
-        for r in range(6):
-            for j in range(x.size):
-                Bc[6 * i_cmin + r, j] = A2[6 * best + r, j]
+        o_new = 6 * (best - g_new * size)
+        for j in range(x.size):
+            for r in range(6):
+                Bc[j, 6 * i_cmin + r] = A2[g_new, j, o_new + r]
         sb = (n_groups + Cs.size - 1) // Cs.size
         sort_group(g_old, size, vm0, order)
         for g in (g_old, g_new):
@@ -392,8 +417,9 @@ def record_step(
     H_CAND,
     H_CNT,
     H_ISCAND,
+    H_NZ,
     H_SIZE_OF_HEADER,
-) = range(36)
+) = range(37)
 
 
 @njit
@@ -427,6 +453,7 @@ def record_packed(y, A2, L, Bc, fb, ib):
         ib[ib[H_CAND] : ib[H_CAND] + ncap],
         Bc,
         fb[ib[H_X] : ib[H_X] + m],
+        ib[ib[H_NZ] : ib[H_NZ] + m],
         fb[ib[H_D] : ib[H_D] + nb],
         fb[ib[H_DGB] : ib[H_DGB] + nb],
         fb[ib[H_SBUF] : ib[H_SBUF] + 6 * max(ncap, ib[H_SIZE], 1)],
@@ -592,11 +619,16 @@ class StepEvaluator:
         self.perm = perm
         inv = np.empty(k, dtype=np.int64)
         inv[perm] = np.arange(k)
-        self.A2 = np.ascontiguousarray(self._Bp[perm].reshape(6 * k, m))
         G = -(-k // self.size) if self.subset else 0
+        # each group's rows transposed, (G, m, 6 size), the last group padded with zeros
+        S = self.size
+        padded = np.zeros((G * S, 6, m))
+        Bperm = self._Bp[perm]
+        padded[: min(k, G * S)] = Bperm[: G * S]
+        self.A2 = np.ascontiguousarray(padded.reshape(G, S * 6, m).transpose(0, 2, 1))
+        del padded
         nb = self.bstart.size - 1
         self.L = np.ascontiguousarray(self._L[perm])
-        del self._Bp, self._L
         self.vm0 = vm_all[perm].copy()
         self.order = np.arange(k, dtype=np.int64)  # each group by decreasing vm0
         self.is_cand = np.zeros(k, dtype=np.int64)  # 0/1
@@ -616,8 +648,10 @@ class StepEvaluator:
         self.Lams = np.zeros((n_super, nb))
         for s in range(n_super):
             super_maxima(s, sb, self.C, self.Lam, self.Cs, self.Lams)
-        rows = (6 * self.cand[:, None] + np.arange(6)).ravel()
-        self.Bc = np.ascontiguousarray(self.A2[rows])
+        self.Bc = np.ascontiguousarray(Bperm[self.cand].reshape(-1, m).T)
+        del Bperm
+        self.nz = np.zeros(m, dtype=np.int64)
+        del self._Bp, self._L
         self.D = np.zeros(nb)
         self.Dg = np.zeros(nb)
         self.sbuf = np.zeros(6 * max(self.n_cand, self.size, 1))
@@ -651,6 +685,7 @@ class StepEvaluator:
         (H_CAND, "cand"),
         (H_CNT, "cnt"),
         (H_ISCAND, "is_cand"),
+        (H_NZ, "nz"),
     )
 
     def _pack(self, G: int, n_super: int, nb: int) -> None:
