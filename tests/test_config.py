@@ -127,3 +127,28 @@ def test_a_moved_field_says_where_it_went():
 
     with pytest.raises(ConfigError, match="dynamics.modal_damping_ratio"):
         from_dict(ReductionOptions, {"damping_ratio": 0.02}, "reduction")
+
+
+def test_angle_reading_bad_values_named(tmp_path):
+    p = tmp_path / "bad.toml"
+    p.write_text('[[cracks]]\nangle_deg = 15.0\nangle_reading = "sideways"\n')
+    with pytest.raises(ConfigError) as info:
+        load_toml(WorkbenchConfig, p)
+    assert info.value.field == "cracks[0].angle_reading"
+    assert "toward_pocket" in str(info.value)
+    # set directly (no TOML): validate names it too
+    _raises(n1013().with_crack(angle_reading="sideways"), "cracks[0].angle_reading")
+    # defined for side-beam slots only
+    _raises(
+        n1013().with_crack(location="cross_beam", angle_reading="toward_pocket"),
+        "cracks[0].angle_reading",
+    )
+    _raises(n1013().with_crack(width_mm=0.0, angle_reading="r_z_plane"), "cracks[0].angle_reading")
+
+
+def test_angle_reading_default_stays_out_of_the_cache_keys():
+    from workbench.config.core import asdict_clean
+
+    assert CrackSpec().reading == "toward_cross_beam"
+    assert "angle_reading" not in asdict_clean(CrackSpec())
+    assert asdict_clean(CrackSpec(angle_reading="r_z_plane"))["angle_reading"] == "r_z_plane"

@@ -208,3 +208,59 @@ def test_touching_cracks_are_refused():
     check_cracks_apart(cage, [CrackSpec(pocket=2, corner=1), CrackSpec(pocket=2, corner=3)])
     short = [replace(c, depth_mm=0.5) for c in head_on]
     check_cracks_apart(cage, short)
+
+
+def test_angle_readings_give_three_crack_planes():
+    """At 0 deg the side-beam readings coincide; at 30 deg each turns d in its own plane."""
+    cage = n1013().cage
+    frames = {
+        r: crack_frame(cage, CrackSpec(angle_deg=30.0, angle_reading=r))
+        for r in ("toward_cross_beam", "toward_pocket", "r_z_plane")
+    }
+    base = crack_frame(cage, CrackSpec(angle_deg=0.0))
+    for r in ("toward_cross_beam", "toward_pocket"):
+        zero = crack_frame(cage, CrackSpec(angle_deg=0.0, angle_reading=r))
+        np.testing.assert_allclose(zero.d, base.d, atol=1e-15)
+    c30 = np.cos(np.radians(30.0))
+    for f in frames.values():
+        assert f.d @ base.axial_out == pytest.approx(c30, abs=1e-12)  # 30 deg from the cage axis
+    assert frames["toward_cross_beam"].d @ base.circ_away == pytest.approx(0.5, abs=1e-12)
+    assert frames["toward_pocket"].d @ base.circ_away == pytest.approx(-0.5, abs=1e-12)
+    assert frames["r_z_plane"].d @ base.radial == pytest.approx(0.5, abs=1e-12)
+    # the r-z reading keeps the 0 deg crack plane, the other two tilt it by +-30 deg
+    np.testing.assert_allclose(frames["r_z_plane"].normal, base.normal, atol=1e-12)
+    tilt = {r: np.degrees(np.arccos(f.normal @ base.normal)) for r, f in frames.items()}
+    assert tilt["toward_cross_beam"] == pytest.approx(30.0, abs=1e-9)
+    assert tilt["toward_pocket"] == pytest.approx(30.0, abs=1e-9)
+    n_cb, n_p = frames["toward_cross_beam"].normal, frames["toward_pocket"].normal
+    assert np.degrees(np.arccos(abs(n_cb @ n_p))) == pytest.approx(60.0, abs=1e-9)
+
+
+def test_angle_readings_mesh_their_fronts_and_change_the_root_stress():
+    """The meshed slot roots follow each reading, and the static root stress of the pocket
+    load case differs between them (coarse 2 mm mesh, 45 deg)."""
+    from workbench.fe import FEModel
+    from workbench.fe.load_cases import pocket_load_case
+    from workbench.post.loading import static_crack_loading
+
+    sigma, cage = {}, n1013().cage
+    ri = cage.inner_diameter_mm / 2
+    for reading in ("toward_cross_beam", "toward_pocket", "r_z_plane"):
+        crack = CrackSpec(depth_mm=1.88, width_mm=0.1, angle_deg=45.0, angle_reading=reading)
+        cfg = _cfg(crack)
+        mesh = mesh_cage(cfg)
+        fr = crack_frame(cfg.cage, crack)
+        front = mesh.crack_fronts[0]
+        sf, tf = fr.plane_coords(front.points * 1e3)
+        np.testing.assert_allclose(sf, crack.depth_mm + crack.width_mm / 2, atol=1e-6)
+        np.testing.assert_allclose(tf, 0.0, atol=1e-6)
+        r = np.hypot(front.points[:, 0], front.points[:, 1]) * 1e3
+        rise = 0.0
+        if reading == "r_z_plane":  # the front starts (depth + w/2) sin(a) above the bore
+            rise = (crack.depth_mm + crack.width_mm / 2) * np.sin(np.radians(45.0)) - 0.02
+        assert r.min() == pytest.approx(ri + rise, abs=1e-3)
+        fe = FEModel(mesh, cfg.cage_material)
+        u, s = pocket_load_case(mesh, fe, crack, 100.0, cfg.cage.n_pockets)
+        sigma[reading] = static_crack_loading(mesh, u, s, "von_mises").sigma_ref_pa
+    values = sorted(sigma.values())
+    assert all(b > 1.05 * a for a, b in zip(values, values[1:], strict=False)), sigma

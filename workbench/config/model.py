@@ -323,6 +323,20 @@ def check_speed_factor(bearing: BearingGeometry, op: OperatingPoint) -> None:
 
 
 CRACK_LOCATIONS = ("side_beam", "cross_beam")
+# Readings of the paper's crack angle ("the angle between the crack and the cage axis", Yang et
+# al. 2025, sec. 2.4 and Fig. 8, which does not say in which plane it turns); CrackSpec.angle_reading,
+# geometry in workbench/mesh/cage.py crack_frame and docs/geometry.md:
+#   toward_cross_beam  d = cos(a) axial_out + sin(a) circ_away: turns in the side beam's z-theta
+#                      surface away from the pocket, toward the neighbouring cross beam (the
+#                      reading of before the option; None means this one, hashes unchanged)
+#   toward_pocket      d = cos(a) axial_out - sin(a) circ_away: turns in the same surface the other
+#                      way, over the pocket's end face
+#   r_z_plane          d = cos(a) axial_out + sin(a) radial_out: turns in the r-z plane of the
+#                      corner (the crack plane stays the 0 deg plane, normal circumferential); the
+#                      crack is swept from the corner line at the bore, so its front is radial at
+#                      axial depth depth*cos(a) and starts depth*sin(a) above the bore
+CRACK_ANGLE_READINGS = ("toward_cross_beam", "toward_pocket", "r_z_plane")
+DEFAULT_CRACK_ANGLE_READING = "toward_cross_beam"
 
 
 @dataclass
@@ -340,6 +354,9 @@ class CrackSpec:
     pocket:    pocket index 0..Z-1 (pocket j is centred at 2*pi*j/Z from the x axis).
     corner:    0..3; bit 0 = circumferential side (0: -theta wall, 1: +theta wall),
                bit 1 = axial side (0: -z end, 1: +z end).
+    angle_reading: in which plane angle_deg turns (``CRACK_ANGLE_READINGS``, side beam only);
+               None = ``toward_cross_beam``, the reading of before the option (left out of
+               the cache keys so that no cached mesh changes).
     """
 
     depth_mm: float = 1.88
@@ -348,6 +365,14 @@ class CrackSpec:
     location: Literal["side_beam", "cross_beam"] = "side_beam"
     pocket: int = 0
     corner: int = 0
+    # The paper does not say in which plane its angle turns (Yang et al. 2025, Fig. 8: "the angle
+    # between the crack and the cage axis"): CRACK_ANGLE_READINGS; default = the reading of before.
+    angle_reading: Literal["toward_cross_beam", "toward_pocket", "r_z_plane"] | None = None
+
+    @property
+    def reading(self) -> str:
+        """The angle reading in force (``angle_reading``, None = the default reading)."""
+        return self.angle_reading or DEFAULT_CRACK_ANGLE_READING
 
     @property
     def sharp(self) -> bool:
@@ -367,6 +392,26 @@ class CrackSpec:
         if self.location not in CRACK_LOCATIONS:
             raise ConfigError(
                 f"{prefix}.location", self.location, f"must be one of {list(CRACK_LOCATIONS)}"
+            )
+        if self.angle_reading is not None and self.angle_reading not in CRACK_ANGLE_READINGS:
+            raise ConfigError(
+                f"{prefix}.angle_reading",
+                self.angle_reading,
+                f"must be one of {list(CRACK_ANGLE_READINGS)} (or unset = {DEFAULT_CRACK_ANGLE_READING})",
+            )
+        if self.reading == "r_z_plane" and self.width_mm == 0.0:
+            raise ConfigError(
+                f"{prefix}.angle_reading",
+                self.angle_reading,
+                "r_z_plane is built for a slot (width_mm > 0, the paper's 0.1 mm): a sharp crack"
+                " swept from the bore would have a second, buried front",
+            )
+        if self.location == "cross_beam" and self.reading != DEFAULT_CRACK_ANGLE_READING:
+            raise ConfigError(
+                f"{prefix}.angle_reading",
+                self.angle_reading,
+                "the angle readings are defined for a side-beam crack (the paper's angle study);"
+                f" a cross-beam crack takes only {DEFAULT_CRACK_ANGLE_READING!r} (or unset)",
             )
         if cage.n_pockets == 0:
             raise ConfigError(
@@ -397,6 +442,16 @@ class CrackSpec:
         thickness = self.beam_thickness_mm(cage)
         along_normal = self.depth_mm * math.cos(math.radians(self.angle_deg))
         reach = along_normal + 0.5 * self.width_mm
+        if self.reading == "r_z_plane":
+            # the front starts (depth + width/2) sin(a) above the bore: it must stay in the wall
+            rise = (self.depth_mm + 0.5 * self.width_mm) * math.sin(math.radians(self.angle_deg))
+            if rise >= cage.radial_thickness_mm:
+                raise ConfigError(
+                    f"{prefix}.angle_deg",
+                    self.angle_deg,
+                    f"an r_z_plane crack rises {rise:.3f} mm through a wall only"
+                    f" {cage.radial_thickness_mm:.3f} mm thick ((depth + width/2) sin(angle))",
+                )
         if reach >= thickness:
             # blame the width when the depth alone would fit
             culprit = "depth_mm" if along_normal >= thickness or self.width_mm == 0 else "width_mm"

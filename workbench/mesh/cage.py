@@ -65,6 +65,9 @@ FRONT_ZONE_FACTOR = 20.0
 FRONT_ZONE_MAX_OVER_DEPTH = 0.25
 
 MARGIN_MM = 0.5  # tools overshoot the solid radially by this much (mm)
+# r_z_plane cracks (CrackSpec.angle_reading): the sweep starts this far inside the bore, so that
+# the tool's tilted bottom face starts in the bore's air (not tangent to the bore cylinder)
+RZ_BORE_OFFSET_MM = 0.02
 GEOM_TOL_MM = 1e-4  # tolerance of the surface classification (mm)
 
 
@@ -88,9 +91,16 @@ class CrackFrame:
     corner_angle: float
 
     def plane_coords(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(s, t): coordinates of points ``p`` (k, 3) along d and along the normal."""
+        """(s, t): coordinates of points ``p`` (k, 3) along d and along the normal.
+
+        p = origin + s d + t normal + h radial; d need not be orthogonal to the corner line
+        (an ``r_z_plane`` crack), so s solves the 2x2 system of v - t normal = s d + h radial:
+        s = (v.d - (v.r)(r.d)) / (1 - (r.d)^2), which is v.d when d is orthogonal to r.
+        """
         v = np.atleast_2d(p) - self.origin
-        return v @ self.d, v @ self.normal
+        rd = float(self.radial @ self.d)
+        s = (v @ self.d - (v @ self.radial) * rd) / (1.0 - rd * rd)
+        return s, v @ self.normal
 
 
 def _unit(v) -> np.ndarray:
@@ -121,10 +131,20 @@ def crack_frame(cage: CageGeometry, crack: CrackSpec) -> CrackFrame:
         theta = math.atan2(origin[1], origin[0])
     origin = origin + np.array([0.0, 0.0, zc])
     a = math.radians(crack.angle_deg)
-    if crack.location == "side_beam":
-        d = math.cos(a) * axial_out + math.sin(a) * circ_away
-    else:
+    reading = crack.reading
+    if crack.location == "cross_beam":
         d = math.cos(a) * circ_away - math.sin(a) * axial_out
+    elif reading == "toward_cross_beam":
+        d = math.cos(a) * axial_out + math.sin(a) * circ_away
+    elif reading == "toward_pocket":
+        d = math.cos(a) * axial_out - math.sin(a) * circ_away
+    elif reading == "r_z_plane":
+        d = math.cos(a) * axial_out + math.sin(a) * radial
+        # swept from the corner line just inside the bore (not MARGIN_MM below it): the crack
+        # starts at the bore corner, its front (radial) lies depth*sin(a) above the bore
+        origin = origin + (MARGIN_MM - RZ_BORE_OFFSET_MM) * radial
+    else:
+        raise ConfigError("crack.angle_reading", crack.angle_reading, "see CRACK_ANGLE_READINGS")
     d = _unit(d)
     normal = _unit(np.cross(radial, d))
     return CrackFrame(origin, radial, d, normal, axial_out, circ_away, theta)
