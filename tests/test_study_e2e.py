@@ -118,6 +118,10 @@ def test_quick_depth_study_end_to_end(cache, tmp_path_factory, chain):
     paper_form = [float(r["cycles_paper_form"]) for r in rows]
     assert all(b < a for a, b in zip(paper_form, paper_form[1:], strict=False)), paper_form
     assert (out / "life_fit.png").is_file()
+    for c in summary["cases"]:  # the nodal-averaged root stress of the field lies below its max
+        assert 0 < c["root_nodal_average_mpa"] < c["root_element_max_mpa"], c
+        if chain == "static":  # the field is the static solve: its max is sigma_max
+            assert c["root_element_max_mpa"] == pytest.approx(c["sigma_max_mpa"], rel=1e-12)
     fit = json.loads((out / "life_fit.json").read_text())
     assert set("ABCD") <= set(fit) and fit["r2"] > 0.9
 

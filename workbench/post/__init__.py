@@ -7,6 +7,8 @@
                 ``contracts.CycleSpectrum`` for block-loading life
 ``history``     a ``contracts.RootStressSteps`` from a dynamics result
 ``loading``     the ``contracts.CrackLoading`` of a case: static chain, dynamic chain, per-step record
+``nodal``       the nodal-averaged crack-root stress (as post-processors show) beside the
+                element maximum
 ``plots``       report figures (per-revolution maxima with band, rainflow matrix, tornado)
 
 Definitions, estimators and sources: docs/theory/statistics.md.
@@ -27,6 +29,7 @@ from workbench.post.loading import (
     static_crack_loading,
     steps_crack_loading,
 )
+from workbench.post.nodal import NodalRootStress, nodal_averaged_root_stress, patch_average
 from workbench.post.plots import plot_rainflow_matrix, plot_revolution_maxima, plot_tornado
 from workbench.post.statistics import (
     STATISTICS,
@@ -38,6 +41,9 @@ from workbench.post.statistics import (
 )
 
 __all__ = [
+    "NodalRootStress",
+    "nodal_averaged_root_stress",
+    "patch_average",
     "STATISTICS",
     "RevolutionExtremes",
     "dynamic_crack_loading",

@@ -63,6 +63,7 @@ from workbench.integrity import (
 from workbench.interop.paraview import write_case_fields_from_arrays
 from workbench.mesh import build_cage_mesh, mesh_key
 from workbench.post.loading import dynamic_crack_loading, static_crack_loading
+from workbench.post.nodal import nodal_averaged_root_stress
 from workbench.reduction.cache import reduce_cached
 from workbench.study.result import (
     POST_FIELDS,
@@ -232,6 +233,12 @@ def post_stage(ctx: CaseContext, sim) -> tuple[CaseResult, dict[str, np.ndarray]
     life = ctx.timed("life", lambda: life_for_config(cfg, loading))
     dynamics = {} if sim is None else ctx.timed("dynamics_summary", lambda: dynamics_summary(sim))
     post = post_result(cfg, ctx.settings, loading, field_source, mesh, sif, life, dynamics)
+    nodal = ctx.timed(
+        "nodal_average",
+        lambda: nodal_averaged_root_stress(mesh, field, ctx.settings.sigma_measure),
+    )
+    post.root_nodal_average_mpa = nodal.nodal_max_pa / 1e6
+    post.root_element_max_mpa = nodal.element_max_pa / 1e6
     return post, fields_arrays(loading, von_mises(field), mesh, K_stations, field)
 
 

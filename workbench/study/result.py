@@ -114,6 +114,11 @@ class CaseResult:
     stress_cycle: str = ""
     field_source: str = ""
     n_root_elements: int = 0
+    # the root stress of the element field at t_max (the nephogram's field, sigma_measure):
+    # nodal-averaged (volume-weighted patch average, as post-processors show) and the element
+    # maximum of the same field (``post.nodal.nodal_averaged_root_stress``)
+    root_nodal_average_mpa: float | None = None
+    root_element_max_mpa: float | None = None
     mesh_nodes: int = 0
     mesh_elements: int = 0
     # K and the life
@@ -225,6 +230,8 @@ class CaseResult:
             "sigma_max_mpa": finite_or_none(self.sigma_max_mpa),
             "statistic": self.statistic,
             "sigma_ci95_mpa": self.sigma_ci95_mpa,
+            "root_nodal_average_mpa": finite_or_none(self.root_nodal_average_mpa),
+            "root_element_max_mpa": finite_or_none(self.root_element_max_mpa),
             "t_of_max_s": finite_or_none(self.t_max_s),
             "settle_s": finite_or_none(self.settle_s),
             "n_revolutions": self.n_revolutions,
