@@ -185,3 +185,55 @@ def test_initial_root_stress_is_the_static_solution_of_the_same_loads():
     static = static_root_stress(full, f) + w**2 * np.asarray(full.root_stress_centrifugal)
     assert initial == pytest.approx(von_mises(static).max(), rel=0.02)
     assert np.abs(f[model.cage.guide_index]).sum() > 0.1  # the film load is in it
+
+
+def test_orbit_perturbation_is_seeded_and_bounded():
+    from workbench.dynamics.start import orbit_perturbation
+
+    a = orbit_perturbation(13, 1e-6, 0)
+    assert np.array_equal(a, orbit_perturbation(13, 1e-6, 0))  # the seed fixes the draw
+    assert not np.allclose(a, orbit_perturbation(13, 1e-6, 1), rtol=0, atol=1e-9)
+    assert np.all(np.abs(a) <= 1e-6) and np.abs(a).max() > 0.5e-6 and a.min() < 0 < a.max()
+    assert np.array_equal(orbit_perturbation(13, 0.0, 3), np.zeros(13))
+
+
+def test_initial_orbit_perturbation_changes_the_run():
+    """dynamics.initial_orbit_perturbation_urad / realisation_seed move the start's orbit
+    angles by exactly the seeded draw and change the run; the same seed repeats it."""
+    from workbench.dynamics.start import orbit_perturbation, perturb_orbit_angles, realisation_of
+    from workbench.errors import ConfigError
+
+    cfg = n1013()
+    red = SyntheticRingCage(cfg, n_pairs=3)
+    model = build_model(cfg, red)
+    y0, _ = model.quasi_static_state(cage_on_film=True)
+    lay = model.layout
+    y1 = perturb_orbit_angles(lay, y0, 1e-6, 2)
+    np.testing.assert_allclose(  # to the rounding of angles up to 2 pi (ulp 9e-16)
+        y1[lay.pos("orbit")] - y0[lay.pos("orbit")],
+        orbit_perturbation(lay.n_rollers, 1e-6, 2),
+        rtol=0,
+        atol=4e-15,
+    )
+    others = np.ones(lay.size, dtype=bool)
+    others[lay.pos("orbit")] = False
+    np.testing.assert_array_equal(y1[others], y0[others])
+    assert realisation_of(cfg.dynamics) == (0.0, 0)  # unset: the unperturbed start
+
+    def run(**kw):
+        c = dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, **kw)).validate()
+        return simulate(c, reduced=red, duration_s=2e-4, progress=False, output_rate_hz=20000)
+
+    base, r0, r1 = (
+        run(),
+        run(initial_orbit_perturbation_urad=50.0, realisation_seed=0),
+        run(initial_orbit_perturbation_urad=50.0, realisation_seed=1),
+    )
+    for key in ("modal_q", "guide_force"):
+        b, p0, p1 = (np.asarray(r.dataset[key].values) for r in (base, r0, r1))
+        assert not np.allclose(b, p0, rtol=1e-6, atol=0), key
+        assert not np.allclose(p0, p1, rtol=1e-6, atol=0), key
+    for bad in ({"initial_orbit_perturbation_urad": -1.0}, {"realisation_seed": -2}):
+        with pytest.raises(ConfigError) as info:
+            dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, **bad)).validate()
+        assert info.value.field == f"dynamics.{next(iter(bad))}"

@@ -170,6 +170,14 @@ class DynamicsOptions:
     steady_fraction: float = 0.5
     # Start from the quasi-static equilibrium of the rings and rollers (no initial impact).
     start_from_quasistatic: bool = True
+    # ---- realisations (issue 12, item 5) ------------------------------------------------
+    # The paper's sigma_max is one draw of a chaotic cage whirl. A realisation perturbs the
+    # initial roller orbit angles: phi_j += 1e-6 * initial_orbit_perturbation_urad * xi_j,
+    # xi_j ~ U(-1, 1) from numpy's default_rng(realisation_seed) (start.perturb_orbit_angles).
+    # None (default) = 0 urad / seed 0: the unperturbed start, left out of the cache keys.
+    # The issue's protocol: 1 urad, seeds 0..4.
+    initial_orbit_perturbation_urad: float | None = None
+    realisation_seed: int | None = None
 
     # ---- SI views ---------------------------------------------------------------------
     @property
@@ -271,6 +279,24 @@ class DynamicsOptions:
         ):
             raise ConfigError(f"{p}.max_modes", self.max_modes, "must be an integer >= 1")
         _non_negative(f"{p}.warmup_s", self.warmup_s)
+        if self.initial_orbit_perturbation_urad is not None:
+            _non_negative(
+                f"{p}.initial_orbit_perturbation_urad", self.initial_orbit_perturbation_urad
+            )
+            if self.initial_orbit_perturbation_urad > 1e5:
+                raise ConfigError(
+                    f"{p}.initial_orbit_perturbation_urad",
+                    self.initial_orbit_perturbation_urad,
+                    "must lie in [0, 1e5] urad (0.1 rad; a realisation is a small perturbation)",
+                )
+        if self.realisation_seed is not None and (
+            isinstance(self.realisation_seed, bool)
+            or not isinstance(self.realisation_seed, int)
+            or self.realisation_seed < 0
+        ):
+            raise ConfigError(
+                f"{p}.realisation_seed", self.realisation_seed, "must be an integer >= 0"
+            )
         _positive(f"{p}.housing_stiffness_n_m", self.housing_stiffness_n_m)
         _non_negative(f"{p}.housing_damping_ns_m", self.housing_damping_ns_m)
         if not (isinstance(self.rtol, (int, float)) and 1e-12 <= self.rtol <= 1e-2):

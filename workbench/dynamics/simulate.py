@@ -18,7 +18,12 @@ from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.integrate import integrate
 from workbench.dynamics.model import BearingModel
 from workbench.dynamics.root_stress import RootStressRecorder
-from workbench.dynamics.start import flexible_start, warm_up
+from workbench.dynamics.start import (
+    flexible_start,
+    perturb_orbit_angles,
+    realisation_of,
+    warm_up,
+)
 from workbench.errors import ConfigError
 
 
@@ -218,6 +223,7 @@ def simulate(
     model = build_model(cfg, reduced, rigid_cage, damping)
     wall = time.perf_counter()
     y0, _ = model.quasi_static_state(cage_on_film=True)
+    y0 = perturb_orbit_angles(model.layout, y0, *realisation_of(opts))
     common = dict(
         method=method,
         rtol=rtol,

@@ -27,7 +27,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from workbench.errors import SolverError
+from workbench.errors import ConfigError, SolverError
+
+
+def orbit_perturbation(n_rollers: int, amplitude_rad: float, seed: int) -> np.ndarray:
+    """(Z,) rad: amplitude * xi_j, xi_j ~ U(-1, 1) from numpy's default_rng(seed)."""
+    if not (np.isfinite(amplitude_rad) and amplitude_rad >= 0):
+        raise ConfigError("dynamics.initial_orbit_perturbation_urad", amplitude_rad * 1e6, ">= 0")
+    return amplitude_rad * np.random.default_rng(int(seed)).uniform(-1.0, 1.0, n_rollers)
+
+
+def perturb_orbit_angles(layout, y: np.ndarray, amplitude_rad: float, seed: int) -> np.ndarray:
+    """A copy of state ``y`` whose roller orbit angles are moved by ``orbit_perturbation``
+    (one realisation of the start; amplitude 0 returns y unchanged)."""
+    y = np.array(y, dtype=float)
+    if amplitude_rad:
+        y[layout.pos("orbit")] += orbit_perturbation(layout.n_rollers, amplitude_rad, seed)
+    return y
+
+
+def realisation_of(opts) -> tuple[float, int]:
+    """(amplitude rad, seed) of ``DynamicsOptions`` (None = 0 urad, seed 0)."""
+    urad = opts.initial_orbit_perturbation_urad or 0.0
+    return 1e-6 * float(urad), int(opts.realisation_seed or 0)
 
 
 def quasi_static_modes(model, t: float, y: np.ndarray, tol: float = 1e-9) -> np.ndarray:
