@@ -59,7 +59,10 @@ class ProtocolOptions:
     tolerance: float = 0.05  # relative change accepted as converged (issue 12: 5 %)
     max_refinements: int = 2
     rtol: float = 0.0  # 0: dynamics.rtol of the case
-    duration_s: float = 0.0  # 0: dynamics.duration_s of the case
+    # 0.3 s: about 13 cage revolutions at 2705 r/min, 11 after the 0.04 s settle window (the
+    # issue's >= 10 revolutions; studies/convergence.toml has the same); 0: the case's own
+    # dynamics.duration_s.
+    duration_s: float = 0.3
     modes_cutoff_hz: float = 0.0  # 0: dynamics.modes_cutoff_hz, else the max_modes-th mode
     settle_s: float = -1.0  # < 0: the run's own settle time (its warm-up), at least 0.04 s
     n_boot: int = 2000
