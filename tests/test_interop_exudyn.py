@@ -61,6 +61,22 @@ def test_export_holds_the_model_as_plain_arrays(tmp_path, synthetic):
         )
 
 
+def test_a_full_disk_during_the_export_names_the_file(tmp_path, synthetic, monkeypatch):
+    import errno
+
+    mesh, fe, opts, red = synthetic
+
+    def full(fd):  # np.savez streams into the file: ENOSPC comes without a file name
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full)
+    with pytest.raises(OSError) as err:
+        export_reduced_cage(red, mesh, fe, opts, tmp_path / "exp")
+    assert err.value.errno == errno.ENOSPC
+    assert err.value.filename == str(tmp_path / "exp" / "cage_fem.npz")
+    assert list((tmp_path / "exp").iterdir()) == []  # no temp file, no manifest
+
+
 def test_boundary_triangles_close_the_volume_outward(synthetic):
     mesh = synthetic[0]
     tri = boundary_triangles(mesh.tets)

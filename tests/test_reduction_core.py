@@ -178,6 +178,33 @@ def test_save_load_roundtrip(small, tmp_path):
     )
 
 
+def test_basis_write_follows_the_umask_and_a_full_disk_names_the_basis_file(
+    small, tmp_path, monkeypatch
+):
+    import errno
+    import os
+
+    from workbench.reduction.reduced import basis_path
+
+    *_, red = small
+    umask = os.umask(0o027)
+    try:
+        path = red.save(tmp_path / "r.npz")
+    finally:
+        os.umask(umask)
+    assert basis_path(path).stat().st_mode & 0o777 == 0o640  # not mkstemp's 0600
+
+    def full(fd):  # np.save streams into the file: ENOSPC comes without a file name
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full)
+    with pytest.raises(OSError) as err:
+        red.save(tmp_path / "full" / "r.npz")
+    assert err.value.errno == errno.ENOSPC
+    assert err.value.filename == str(basis_path(tmp_path / "full" / "r.npz"))
+    assert list((tmp_path / "full").iterdir()) == []  # no temp file left
+
+
 def test_corrupt_file_raises_and_cache_rebuilds(small, tmp_path):
     mesh, fe, opts, _ = small
     red, hit = reduce_cached(mesh, fe, opts, cache_dir=tmp_path)

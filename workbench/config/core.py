@@ -15,8 +15,9 @@ import os
 import tempfile
 import types
 import typing
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any, BinaryIO, TypeVar
 
 import tomllib
 
@@ -184,11 +185,14 @@ def chmod_as_umask(fd: int) -> None:
     os.fchmod(fd, 0o666 & ~current_umask())
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (temp file in the same folder, then rename).
+def atomic_write_stream(path: str | os.PathLike, write: Callable[[BinaryIO], object]) -> None:
+    """Call ``write(fh)`` on a temp file beside ``path``, then rename it to ``path`` (atomic).
 
-    The file gets the mode a plain ``open()`` would give (0666 minus the umask),
-    not ``mkstemp``'s 0600.
+    For writers that stream into a file object (``numpy.save``, ``numpy.savez``: the basis
+    of a fine mesh is GBs, too much to hold as bytes first). The file gets the mode a
+    plain ``open()`` would give (0666 minus the umask), not ``mkstemp``'s 0600; it is
+    fsync'ed before the rename; on any failure the temp file is removed and an
+    ``OSError`` that names no file (or only the temp file) is raised naming ``path``.
     """
     path = Path(path)
     try:
@@ -199,7 +203,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
     try:
         chmod_as_umask(fd)
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -209,6 +213,15 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
         if isinstance(err, OSError) and err.filename in (None, tmp):  # name the target file
             raise OSError(err.errno, err.strerror or str(err), str(path)) from err
         raise
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (``atomic_write_stream``: same folder, then rename).
+
+    The file gets the mode a plain ``open()`` would give (0666 minus the umask),
+    not ``mkstemp``'s 0600.
+    """
+    atomic_write_stream(path, lambda fh: fh.write(data))
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:

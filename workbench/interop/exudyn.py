@@ -57,7 +57,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -102,7 +101,7 @@ def export_reduced_cage(reduced, mesh, fe, options, out_dir: str | Path) -> dict
     {"fem": path, "manifest": path}. Files are written atomically, the
     manifest last.
     """
-    from workbench.config.core import atomic_write_text
+    from workbench.config.core import atomic_write_stream, atomic_write_text
     from workbench.reduction.interfaces import find_interfaces
 
     if reduced.basis is None:
@@ -161,28 +160,10 @@ def export_reduced_cage(reduced, mesh, fe, options, out_dir: str | Path) -> dict
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise ConfigError("--export", str(out_dir), "a folder (this is a file)")
-    _atomic_savez(out_dir / FEM_FILE, arrays)  # streamed: the basis of a fine mesh is GBs
+    # streamed: the basis of a fine mesh is GBs
+    atomic_write_stream(out_dir / FEM_FILE, lambda fh: np.savez(fh, **arrays))
     atomic_write_text(out_dir / MANIFEST_FILE, json.dumps(manifest, indent=2) + "\n")
     return {"fem": str(out_dir / FEM_FILE), "manifest": str(out_dir / MANIFEST_FILE)}
-
-
-def _atomic_savez(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    """``numpy.savez`` into a temporary file beside ``path``, then renamed (never a partial file)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    from workbench.config.core import chmod_as_umask
-
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    chmod_as_umask(fd)  # the mode open() would give, as every other output (not mkstemp's 0600)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 @dataclass

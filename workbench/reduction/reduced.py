@@ -5,8 +5,6 @@ from __future__ import annotations
 import io
 import json
 import logging
-import os
-import tempfile
 import time
 import zipfile
 from dataclasses import dataclass, field
@@ -497,7 +495,7 @@ class ReducedCage:
     # ------------------------------------------------------------ I/O
     def save(self, path: str | Path, with_basis: bool = True) -> Path:
         """Write atomically: NPZ of arrays + JSON header (no pickles); the basis as ``<stem>.basis.npy``."""
-        from workbench.config.core import atomic_write_bytes
+        from workbench.config.core import atomic_write_bytes, atomic_write_stream
 
         path = Path(path)
         arrays = {k: np.asarray(getattr(self, k)) for k in _ARRAYS}
@@ -515,7 +513,8 @@ class ReducedCage:
         }
         arrays["header_json"] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
         if header["has_basis"]:
-            _atomic_save_npy(basis_path(path), np.asarray(self.basis))
+            basis = np.asarray(self.basis)  # streamed: the basis of a fine mesh is GBs
+            atomic_write_stream(basis_path(path), lambda fh: np.save(fh, basis, allow_pickle=False))
         buf = io.BytesIO()
         np.savez(buf, **arrays)
         atomic_write_bytes(path, buf.getvalue())
@@ -584,24 +583,6 @@ class ReducedCage:
 def basis_path(path: str | Path) -> Path:
     path = Path(path)
     return path.with_name(path.stem + ".basis.npy")
-
-
-def _atomic_save_npy(path: Path, array: np.ndarray) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    from workbench.config.core import chmod_as_umask
-
-    chmod_as_umask(fd)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.save(fh, array, allow_pickle=False)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 # ---------------------------------------------------------------------- building
