@@ -382,6 +382,8 @@ def cmd_cache(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
+    from workbench.mesh.cli import add_cache_folder_argument
+
     p = subparsers.add_parser(
         "cache",
         help="show or trim the stage caches (mesh, reduction, study dynamics/post)",
@@ -390,11 +392,8 @@ def register(subparsers) -> None:
         " in the last --grace-minutes are always kept; nothing outside the cache folders is touched.",
     )
     p.add_argument("action", choices=("info", "prune"))
-    p.add_argument(
-        "--cache",
-        metavar="DIR",
-        default=None,
-        help="cache base folder (default $WORKBENCH_CACHE; without it the stages' defaults)",
+    add_cache_folder_argument(
+        p, "--cache", "cache base folder", "$WORKBENCH_CACHE; without it the stages' defaults"
     )
     p.add_argument(
         "--older-than", type=float, metavar="DAYS", help="prune: entries unused for DAYS days"

@@ -1,7 +1,9 @@
 """``workbench mesh``: build (or reuse) the cage mesh; shared mesh/crack options.
 
 ``add_mesh_arguments(parser)`` and ``config_from_args(args)`` are reused by the
-commands that need a cage mesh (``workbench modes``, ``workbench reduce``, ...).
+commands that need a cage mesh (``workbench modes``, ``workbench reduce``, ...);
+``add_cache_folder_argument`` by every command with a cache-folder option
+(``--cache-dir``, ``workbench reduce --reduced-dir``, ``workbench cache --cache``).
 """
 
 from __future__ import annotations
@@ -52,17 +54,24 @@ def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument(
         "--front-size", type=float, metavar="MM", help="element size at the crack front (mm)"
     )
-    g.add_argument(
-        "--cache-dir",
-        default=None,
-        metavar="DIR",
-        help="mesh cache folder (default $WORKBENCH_CACHE/meshes or meshes/cache)",
+    add_cache_folder_argument(
+        g, "--cache-dir", "mesh cache folder", "$WORKBENCH_CACHE/meshes or meshes/cache"
     )
     g.add_argument(
         "--force",
         action="store_true",
         help="run even when the size estimate exceeds this machine's memory",
     )
+
+
+def add_cache_folder_argument(parser, flag: str, what: str, default: str) -> None:
+    """The option ``flag DIR`` naming a cache folder; not given (None), the stage's default.
+
+    The help reads ``"<what> (default <default>)"``; the folders and ``$WORKBENCH_CACHE``
+    are those of ``workbench.mesh.cache`` (see ``workbench.caches``). ``parser`` is a
+    parser or an argument group.
+    """
+    parser.add_argument(flag, default=None, metavar="DIR", help=f"{what} (default {default})")
 
 
 def config_from_args(args: argparse.Namespace) -> WorkbenchConfig:

@@ -108,7 +108,7 @@ def cmd_reduce(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    from workbench.mesh.cli import add_mesh_arguments
+    from workbench.mesh.cli import add_cache_folder_argument, add_mesh_arguments
 
     p = subparsers.add_parser(
         "reduce",
@@ -148,11 +148,8 @@ def register(subparsers) -> None:
     p.add_argument(
         "--guide-patches", type=int, metavar="N", help="angular patches of the guide surface"
     )
-    p.add_argument(
-        "--reduced-dir",
-        default=None,
-        metavar="DIR",
-        help="reduced-model cache folder (default $WORKBENCH_CACHE/reduced)",
+    add_cache_folder_argument(
+        p, "--reduced-dir", "reduced-model cache folder", "$WORKBENCH_CACHE/reduced"
     )
     p.add_argument(
         "--export",
