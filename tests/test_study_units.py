@@ -166,3 +166,49 @@ def test_markdown_table_and_html():
     assert md.count("\n") == 3 and "12.5" in md and "inf" in md and "boom / x" in md
     html = markdown_to_html("# T\n\n" + md + "\n\n![fig](a.png)\n", "T")
     assert "<table" in html and "<h1>T</h1>" in html and '<img alt="fig" src="a.png"' in html
+
+
+def test_ci_resolution_of_mesh_changes():
+    from workbench.study.richardson import resolved_by_ci
+
+    phi = (100.0, 103.0, 110.0)
+    # half-widths 1, 1, 1: |e21| = 3 > sqrt(2), |e32| = 7 > sqrt(2)
+    r = resolved_by_ci(phi, [[99, 101], [102, 104], [109, 111]])
+    assert r["half_widths"] == [1.0, 1.0, 1.0] and r["resolved"] is True
+    # half-widths 2.5: sqrt(2) * 2.5 = 3.54 > |e21| = 3, < |e32| = 7
+    r = resolved_by_ci(phi, [[97.5, 102.5], [100.5, 105.5], [107.5, 112.5]])
+    assert r["e21_resolved"] is False and r["e32_resolved"] is True and r["resolved"] is False
+    assert resolved_by_ci(phi, [None, [1, 2], [1, 2]])["resolved"] is None
+
+
+@pytest.mark.parametrize("statistic", ["median_per_revolution_max", "max"])
+def test_mesh_independence_gci_on_the_statistic_and_on_K(tmp_path, statistic):
+    """GCI of the study's statistic (σ_ref) and of K_I on a manufactured sequence
+    f(h) = f0 + c h^p (p = 2 for sigma, 1.5 for K), recovered from convergence.json."""
+    from types import SimpleNamespace
+
+    from workbench.study.runner import mesh_independence_section
+
+    h = [0.45, 0.5, 0.55]
+    sig = [110.0 - 20.0 * x**2 for x in h]
+    K = [3.0 + 0.8 * x**1.5 for x in h]
+    cases = []
+    for x, s, k in zip(h[::-1], sig[::-1], K[::-1], strict=True):  # any input order
+        spec = SimpleNamespace(config=SimpleNamespace(mesh=SimpleNamespace(size_mm=x)))
+        res = SimpleNamespace(
+            ok=True, sigma_max_mpa=s, K_I=k, statistic=statistic, sigma_ci95_mpa=[s - 0.1, s + 0.1]
+        )
+        cases.append((spec, res, tmp_path))
+    md = mesh_independence_section(cases, tmp_path, {}, {})
+    conv = json.loads((tmp_path / "convergence.json").read_text())
+    s, k = conv["sigma_max_mpa"], conv["K_I"]
+    assert s["statistic"] == statistic and k["statistic"] == statistic
+    assert s["order"] == pytest.approx(2.0, rel=1e-8) and s["extrapolated"] == pytest.approx(110.0)
+    assert k["order"] == pytest.approx(1.5, rel=1e-8) and k["extrapolated"] == pytest.approx(3.0)
+    f1, f2 = sig[0], sig[1]
+    assert s["gci_fine"] == pytest.approx(1.25 * abs((f1 - f2) / f1) / ((0.5 / 0.45) ** 2 - 1))
+    # the CI of +-0.1 MPa resolves the mesh changes (|e21| = 0.95, |e32| = 1.05 MPa)
+    assert s["ci_resolution"]["resolved"] is True
+    text = "\n".join(md)
+    assert f"σ_ref = {statistic}" in text
+    assert ("a sample maximum" in text) == (statistic == "max")

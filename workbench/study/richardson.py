@@ -121,3 +121,21 @@ def richardson(h, phi, safety_factor: float = 1.25, max_iter: int = 200) -> Rich
     return RichardsonResult(
         (h1, h2, h3), (f1, f2, f3), p, f_ext, gci21, gci32, s < 0, asym, converged and s > 0, note
     )
+
+
+def resolved_by_ci(phi, ci95) -> dict:
+    """Whether the mesh-to-mesh changes of a statistic exceed its sampling uncertainty.
+
+    ``phi`` (fine, medium, coarse) and ``ci95`` their 95 % intervals [lo, hi] (None: not
+    known). A difference e = phi_j - phi_i of two independent estimates with half-widths
+    w_i, w_j is resolved when |e| > sqrt(w_i^2 + w_j^2) (the 95 % half-width of the
+    difference of two independent normal estimates). A GCI built on unresolved differences
+    measures the statistic's scatter, not the discretisation error.
+    """
+    if ci95 is None or len(ci95) != 3 or any(c is None for c in ci95):
+        return {"half_widths": None, "e21_resolved": None, "e32_resolved": None, "resolved": None}
+    w = [0.5 * abs(float(c[1]) - float(c[0])) for c in ci95]
+    f = [float(x) for x in phi]
+    r21 = abs(f[1] - f[0]) > math.hypot(w[0], w[1])
+    r32 = abs(f[2] - f[1]) > math.hypot(w[1], w[2])
+    return {"half_widths": w, "e21_resolved": r21, "e32_resolved": r32, "resolved": r21 and r32}

@@ -31,7 +31,7 @@ from workbench.study import plots, report
 from workbench.study.parallel import map_unordered
 from workbench.study.pipeline import run_case
 from workbench.study.result import CaseResult
-from workbench.study.richardson import richardson
+from workbench.study.richardson import resolved_by_ci, richardson
 
 log = logging.getLogger(__name__)
 
@@ -155,7 +155,11 @@ def mesh_independence_section(cases, out: Path, figures: dict, paper_study: dict
         "| quantity | h (mm) | values | observed order p | extrapolated | GCI fine (%) | GCI medium (%) | note |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for key, label in (("sigma_max_mpa", "σmax (MPa)"), ("K_I", "K_I (MPa√m)")):
+    statistic = str(getattr(ok[order[0]][1], "statistic", "") or "max")
+    for key, label in (
+        ("sigma_max_mpa", f"σ_ref = {statistic} (MPa)"),
+        ("K_I", f"K_I at the {statistic} instant (MPa√m)"),
+    ):
         vals = [getattr(ok[i][1], key) for i in order]
         if any(v is None or not math.isfinite(float(v)) for v in vals):
             md.append(f"| {label} | – | – | – | – | – | – | not available |")
@@ -166,10 +170,28 @@ def mesh_independence_section(cases, out: Path, figures: dict, paper_study: dict
             md.append(f"| {label} | – | – | – | – | – | – | {err} |")
             continue
         conv[key] = rr.as_dict()
+        conv[key]["statistic"] = statistic
+        note = rr.note
+        if key == "sigma_max_mpa":
+            # sorted by h like rr.phi: the statistic's CI at each mesh, and whether the mesh
+            # changes exceed it (else the GCI measures the statistic's scatter)
+            ci = [getattr(ok[i][1], "sigma_ci95_mpa", None) for i in order]
+            res = resolved_by_ci(rr.phi, ci)
+            conv[key]["ci95_mpa"] = ci
+            conv[key]["ci_resolution"] = res
+            if statistic == "max":
+                note = (note + "; " if note else "") + (
+                    "a sample maximum, not a converged statistic (issue 12): its GCI is not an"
+                    " error band"
+                )
+            elif res["resolved"] is False:
+                note = (note + "; " if note else "") + (
+                    "the mesh changes lie within the statistic's 95 % CI: the GCI is not resolved"
+                )
         md.append(
             f"| {label} | {', '.join(f'{x:g}' for x in rr.h)} | {', '.join(f'{x:.4g}' for x in rr.phi)} | "
             f"{rr.order:.3g} | {rr.extrapolated:.4g} | {100 * rr.gci_fine:.3g} | {100 * rr.gci_medium:.3g} | "
-            f"{rr.note or '–'} |"
+            f"{note or '–'} |"
         )
         figures[f"convergence_{key}"] = plots.plot_convergence(
             rr.h, rr.phi, rr, out, f"convergence_{key}", label
