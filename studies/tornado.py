@@ -72,6 +72,16 @@ def tornado_cases(base_cfg, parameters: list[dict], factor: float) -> tuple[list
     return cases, meta
 
 
+def swing_resolved(low, high, ci_low, ci_high) -> bool | None:
+    """Whether |high - low| exceeds sqrt(w_low^2 + w_high^2), w the 95 % CI half-widths of the
+    two statistics (None without CIs, e.g. ``statistic = "max"``): a swing inside it is the
+    statistic's scatter (the cage whirl is chaotic: studies/realisations.py), not the parameter."""
+    if low is None or high is None or not ci_low or not ci_high:
+        return None
+    w = [0.5 * abs(float(c[1]) - float(c[0])) for c in (ci_low, ci_high)]
+    return bool(abs(high - low) > math.hypot(*w))
+
+
 def run_study_cases(study, results_root: Path, jobs: int) -> list[dict]:
     """Run ``study`` and return its per-case statistics (replaced by a stub in the tests)."""
     from workbench.study.runner import run_study
@@ -124,6 +134,7 @@ def tornado(
             "low_ci95_mpa": lo["ci95_mpa"],
             "high_ci95_mpa": hi["ci95_mpa"],
             "swing_mpa": None if v_lo is None or v_hi is None else abs(v_hi - v_lo),
+            "swing_resolved": swing_resolved(v_lo, v_hi, lo["ci95_mpa"], hi["ci95_mpa"]),
         }
         if v_lo is not None and v_hi is not None:
             sens[label] = (v_lo, v_hi)
@@ -169,8 +180,10 @@ def main(argv=None) -> int:
     print(f"{out['statistic']}: baseline {out['baseline_mpa']:.2f} MPa")
     for label in out["ranking"]:
         q = out["parameters"][label]
+        res = {True: "", False: "  (within the CI)", None: "  (no CI)"}[q["swing_resolved"]]
         print(
-            f"  {label:<36} low {q['low_mpa']:8.2f}  high {q['high_mpa']:8.2f}  swing {q['swing_mpa']:.2f}"
+            f"  {label:<36} low {q['low_mpa']:8.2f}  high {q['high_mpa']:8.2f}"
+            f"  swing {q['swing_mpa']:.2f}{res}"
         )
     for k, why in out["failed"].items():
         print(f"  failed: {k}: {why}")

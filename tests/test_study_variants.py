@@ -143,6 +143,11 @@ def test_tornado_varies_one_parameter_at_a_time_and_ranks(tmp_path, monkeypatch)
         "modal damping ratio",
     ]
     assert p["drag coefficient Cd"]["swing_mpa"] == pytest.approx(0.0, abs=1e-12)
+    # CI half-widths 0.5: a swing must exceed 0.5 sqrt(2) = 0.71 MPa to be resolved
+    assert p["traction law (STEP / EHL)"]["swing_resolved"] is True
+    assert p["modal damping ratio"]["swing_resolved"] is False  # 0.4 MPa
+    assert p["drag coefficient Cd"]["swing_resolved"] is False
+    assert tn.swing_resolved(1.0, 2.0, None, [1, 2]) is None
     folder = Path(out["results_dir"])
     assert (folder / "tornado.png").stat().st_size > 0
     assert json.loads((folder / "tornado.json").read_text())["ranking"] == out["ranking"]
