@@ -13,6 +13,7 @@ from workbench.study.report import (
     markdown_to_html,
     match_paper_row,
     parameter_table,
+    table_rows,
 )
 from workbench.study.study import study_from_dict
 
@@ -166,3 +167,26 @@ def test_markdown_table_and_html():
     assert md.count("\n") == 3 and "12.5" in md and "inf" in md and "boom / x" in md
     html = markdown_to_html("# T\n\n" + md + "\n\n![fig](a.png)\n", "T")
     assert "<table" in html and "<h1>T</h1>" in html and '<img alt="fig" src="a.png"' in html
+
+
+def test_table_says_whether_the_paper_lies_inside_our_ci():
+    from types import SimpleNamespace
+
+    def result(sigma, ci, statistic):
+        return SimpleNamespace(
+            sigma_max_mpa=sigma, sigma_ci95_mpa=ci, statistic=statistic, cycles_paper_form=None
+        )
+
+    s = load_study("studies/crack_angle.toml")
+    paper = json.loads(open("studies/data/paper_results.json").read())
+    # the 0 deg case: the paper's 107.04 MPa; one band holds it, one does not, one has no CI
+    c = s.cases[0]
+    cases = [
+        (c, result(110.0, [100.0, 120.0], "median_per_revolution_max"), None),
+        (c, result(150.0, [140.0, 160.0], "median_per_revolution_max"), None),
+        (c, result(150.0, None, "max"), None),
+    ]
+    rows = table_rows(cases, paper, "crack_angle")
+    assert [r["paper_in_ci95"] for r in rows] == [True, False, None]
+    assert rows[0]["sigma_ci95"] == "100–120" and rows[2]["sigma_ci95"] is None
+    assert "paper inside CI" in markdown_table(rows)

@@ -28,8 +28,11 @@ REPO_ROOT = Path(__file__).resolve().parents[2]
 TABLE_COLUMNS = [
     ("case", "case"),
     ("status", "status"),
-    ("sigma_max_mpa", "σmax (MPa)"),
+    ("statistic", "statistic"),
+    ("sigma_max_mpa", "σ (MPa)"),
+    ("sigma_ci95", "95 % CI (MPa)"),
     ("paper_sigma_max_mpa", "paper σmax (MPa)"),
+    ("paper_in_ci95", "paper inside CI"),
     ("sigma_rel_diff_pct", "Δσmax (%)"),
     ("K_I", "K_I (MPa√m)"),
     ("K_II", "K_II (MPa√m)"),
@@ -108,6 +111,10 @@ def table_rows(cases, paper: dict, paper_key: str) -> list[dict]:
         row["paper_cycles"] = pub.get("cycles") if pub else None
         row["paper_propagates"] = pub.get("propagates") if pub else None
         row["sigma_rel_diff_pct"] = _rel_pct(r.sigma_max_mpa, row["paper_sigma_max_mpa"])
+        ci = getattr(r, "sigma_ci95_mpa", None)
+        row["sigma_ci95"] = f"{ci[0]:.4g}–{ci[1]:.4g}" if ci else None
+        pv = row["paper_sigma_max_mpa"]
+        row["paper_in_ci95"] = bool(ci[0] <= pv <= ci[1]) if (ci and pv is not None) else None
         # the paper tabulates the Paris life to the toughness size without threshold: compare like with like
         row["cycles_rel_diff_pct"] = _rel_pct(r.cycles_paper_form, row["paper_cycles"])
         rows.append(row)
