@@ -34,6 +34,7 @@ TABLE_COLUMNS = [
     ("paper_sigma_max_mpa", "paper σmax (MPa)"),
     ("paper_in_ci95", "paper inside CI"),
     ("sigma_rel_diff_pct", "Δσmax (%)"),
+    ("root_nodal_average_mpa", "nodal-averaged root σ at t_max (MPa)"),
     ("K_I", "K_I (MPa√m)"),
     ("K_II", "K_II (MPa√m)"),
     ("K_III", "K_III (MPa√m)"),
