@@ -222,6 +222,6 @@ def register(subparsers) -> None:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    from workbench.cli import main
+    from workbench.command import run_registered
 
-    sys.exit(main(["simulate", *sys.argv[1:]]))
+    sys.exit(run_registered([register], ["simulate", *sys.argv[1:]]))

@@ -5,6 +5,9 @@
 from workbench.fracture.calibration import CalibrationResult, calibrate_paris, read_life_table
 from workbench.fracture.compliance import ComplianceCheck, energy_release_rate, k_from_g
 from workbench.fracture.fits import CubicFit, cubic_fit
+
+# imported for its registration in sif.SIF_METHODS ("interaction_integral"; see sif.sif_method)
+from workbench.fracture.interaction import interaction_integral
 from workbench.fracture.life import (
     PAPER_EDGE_FACTOR,
     ConstantY,
@@ -46,6 +49,7 @@ __all__ = [
     "SIFResult",
     "cage_sif",
     "energy_release_rate",
+    "interaction_integral",
     "k_from_g",
     "notch_root_stress",
     "stress_intensity",

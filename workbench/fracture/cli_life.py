@@ -483,6 +483,6 @@ def run(args) -> int:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    from workbench.cli import main
+    from workbench.command import run_registered
 
-    sys.exit(main(["life", *sys.argv[1:]]))
+    sys.exit(run_registered([register], ["life", *sys.argv[1:]]))

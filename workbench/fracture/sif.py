@@ -585,14 +585,15 @@ def cage_sif(mesh: Mesh, fe, u: np.ndarray, crack_index: int = 0, **options) -> 
     return CageSIF(sif, root)
 
 
-# Methods by name (``sif="displacement_extrapolation"``); a new method registers here.
+# Methods by name (``sif="displacement_extrapolation"``). A method of a later module registers
+# itself here when that module is imported (``fracture.interaction`` adds "interaction_integral");
+# the package ``workbench.fracture`` imports those modules, so the registry is complete as soon as
+# any fracture module is imported, and this module imports none of them (imports flow one way).
 SIF_METHODS = {"displacement_extrapolation": stress_intensity}
 
 
 def sif_method(name: str):
     """The K-extraction function registered as ``name``."""
-    import workbench.fracture.interaction  # noqa: F401  (registers "interaction_integral")
-
     try:
         return SIF_METHODS[name]
     except KeyError:

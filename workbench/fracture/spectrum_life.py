@@ -28,13 +28,8 @@ from scipy import integrate
 
 from workbench.errors import ConfigError
 from workbench.fracture.checks import critical_size
-from workbench.fracture.geometry import finite_positive
-from workbench.fracture.life import (
-    ConstantY,
-    LifeResult,
-    TabulatedY,
-    stress_intensity,
-)
+from workbench.fracture.geometry import ConstantY, TabulatedY, finite_positive, stress_intensity
+from workbench.fracture.life_result import LifeResult
 from workbench.fracture.materials import FractureMaterial, get_material
 
 

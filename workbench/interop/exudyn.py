@@ -97,12 +97,12 @@ def export_reduced_cage(reduced, mesh, fe, options, out_dir: str | Path) -> dict
 
     ``fe`` supplies the full ``M`` and ``K`` (an ``FEModel`` of ``mesh``);
     ``options`` the ``ReductionOptions`` whose interface patches made the
-    model (their nodes and weights are found again from the mesh). Returns
+    model (their nodes and weights are found again from the mesh by
+    ``reduced.interface_patches``: interop imports no stage after ``fe``). Returns
     {"fem": path, "manifest": path}. Files are written atomically, the
     manifest last.
     """
     from workbench.config.core import atomic_write_stream, atomic_write_text
-    from workbench.reduction.interfaces import find_interfaces
 
     if reduced.basis is None:
         raise CacheError(
@@ -114,7 +114,7 @@ def export_reduced_cage(reduced, mesh, fe, options, out_dir: str | Path) -> dict
     basis = np.asarray(reduced.basis, dtype=float)
     if basis.shape != (3 * n, reduced.n_modes):
         raise CacheError(f"mode basis of shape {basis.shape} does not fit {n} nodes")
-    patches = find_interfaces(mesh, options)
+    patches = reduced.interface_patches(mesh, options)
     names = [p.name for p in patches]
     if names != list(reduced.interface_names):
         raise ConfigError(

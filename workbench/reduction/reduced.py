@@ -394,6 +394,15 @@ class ReducedCage:
             raise ConfigError("recovery set", name, f"known: {sorted(self.recovery_sets)}")
         return self.recovery_nodes[self.recovery_sets[name]]
 
+    def interface_patches(self, mesh, options) -> list:
+        """The ``InterfacePatch`` list (nodes, RBE3 weights, reference point) of this model's
+        interfaces, found again from ``mesh`` and the ``ReductionOptions`` that made it
+        (``reduction.interfaces.find_interfaces``; the model stores only their reference points).
+        """
+        from workbench.reduction.interfaces import find_interfaces
+
+        return find_interfaces(mesh, options)
+
     def stress_operator(self, element_ids: np.ndarray) -> sp.csr_matrix:
         """Sparse S (6k x 3n) of the FE model: S @ u = element stresses (Pa) of ``element_ids``."""
         from workbench.fe.stress import element_stress_operator

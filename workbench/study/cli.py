@@ -76,9 +76,9 @@ def _run(args) -> int:
 
 def main_for_study(toml_path, argv: list[str]) -> int:
     """Entry of the thin scripts ``studies/NAME.py``: ``workbench study NAME.toml *argv``."""
-    from workbench.cli import main
+    from workbench.command import run_registered
 
     argv = list(argv)
     front = [a for a in argv if a in ("-v", "--verbose")]
     rest = [a for a in argv if a not in ("-v", "--verbose")]
-    return main([*front, "study", str(toml_path), *rest])
+    return run_registered([register], [*front, "study", str(toml_path), *rest])
