@@ -23,6 +23,64 @@ HALVING_TOL = 0.02  # K change between tip = a/40 and a/80
 COMPLIANCE_TOL = 0.03  # K_extrapolation vs sqrt(E' G)
 MODE_MIX_TOL = 0.01  # |K_II|/K_I and |K_III|/K_I of a pure mode-I load
 
+TADA_SOURCE = "Tada, Paris & Irwin (2000) p. 52"
+NEWMAN_RAJU_SOURCE = "Newman & Raju (1981), Eng. Fract. Mech. 15, 185"
+SNEDDON_SOURCE = "Sneddon (1946), 2 sigma sqrt(a/pi)"
+
+
+# ----------------------------------------------------------------- the checks the cases share
+def _mpa_check(
+    quantity: str, computed_pa: float, reference_pa: float, source: str, tol: float
+) -> Check:
+    """K (Pa sqrt m) against its reference, both shown in MPa sqrt m, relative tolerance."""
+    return Check(quantity, computed_pa / 1e6, reference_pa / 1e6, source, tol, "rel")
+
+
+def _tada_factor_check(quantity: str, K_I: float, r, tol: float) -> Check:
+    """F = K_I / (sigma sqrt(pi a)) of SENT result ``r`` vs Tada's F(a/W) (``r.extra["F_ref"]``)."""
+    F_ref = r.extra["F_ref"]
+    return Check(quantity, K_I / (r.K_ref["K_I"] / F_ref), F_ref, TADA_SOURCE, tol, "rel")
+
+
+def _over_tada_check(quantity: str, ratio: float, tol: float) -> Check:
+    """A K divided by Tada's K for the same SENT specimen: 1 within ``tol``."""
+    return Check(quantity, ratio, 1.0, "Tada et al. (2000) p. 52", tol, "rel")
+
+
+def _sneddon_checks(
+    mean_K: float, r, max_deviation: float, tol: float, uniform_tol: float
+) -> list[Check]:
+    """The penny crack's front-mean K_I vs Sneddon and its uniformity along the front."""
+    return [
+        _mpa_check(
+            "mean K_I along the front (MPa sqrt m)", mean_K, r.K_ref["K_I"], SNEDDON_SOURCE, tol
+        ),
+        Check(
+            "max |K_I - mean| / mean along the front",
+            max_deviation,
+            uniform_tol,
+            "axisymmetry: K_I uniform along the front",
+            0.0,
+            "le",
+        ),
+    ]
+
+
+def _newman_raju_checks(r, tol: float, surface_quantity: str, surface_source: str) -> list[Check]:
+    """The surface crack's K_I at the deepest point and at phi = 10 deg vs Newman-Raju."""
+    return [
+        _mpa_check(
+            "K_I deepest point (MPa sqrt m)", r.K[0], r.K_ref["K_I"], NEWMAN_RAJU_SOURCE, tol
+        ),
+        _mpa_check(
+            surface_quantity,
+            r.extra["K_surface_10deg"],
+            r.extra["K_ref_surface_10deg"],
+            surface_source,
+            tol,
+        ),
+    ]
+
 
 def _sif_opts(opts: dict) -> dict:
     keys = ("jump_factor", "window", "exclude_first", "fit", "plane", "samples")
@@ -72,14 +130,7 @@ def sent(a_over_w=(0.2, 0.3, 0.5), **opts) -> list[Check]:
     for aw in a_over_w:
         r = _sent_opts(aw, **opts)
         out.append(
-            Check(
-                f"K_I / (sigma sqrt(pi a)) at a/W = {aw}",
-                r.K[0] / (r.K_ref["K_I"] / r.extra["F_ref"]),
-                r.extra["F_ref"],
-                "Tada, Paris & Irwin (2000) p. 52",
-                SENT_TOL,
-                "rel",
-            )
+            _tada_factor_check(f"K_I / (sigma sqrt(pi a)) at a/W = {aw}", r.K[0], r, SENT_TOL)
         )
     return out
 
@@ -128,23 +179,10 @@ def inclined(**opts) -> list[Check]:
     src = "Anderson (2017) eq. 2.66 with Feddersen width correction"
     k1_tip1, k2_tip1 = r.extra["K_tip1"][0], r.extra["K_tip1"][1]
     return [
-        Check(
-            "K_I tip 0 (MPa sqrt m)", r.K[0] / 1e6, r.K_ref["K_I"] / 1e6, src, INCLINED_TOL, "rel"
-        ),
-        Check(
-            "K_II tip 0 (MPa sqrt m)", r.K[1] / 1e6, r.K_ref["K_II"] / 1e6, src, INCLINED_TOL, "rel"
-        ),
-        Check(
-            "K_I tip 1 (MPa sqrt m)", k1_tip1 / 1e6, r.K_ref["K_I"] / 1e6, src, INCLINED_TOL, "rel"
-        ),
-        Check(
-            "K_II tip 1 (MPa sqrt m)",
-            k2_tip1 / 1e6,
-            r.K_ref["K_II"] / 1e6,
-            src,
-            INCLINED_TOL,
-            "rel",
-        ),
+        _mpa_check("K_I tip 0 (MPa sqrt m)", r.K[0], r.K_ref["K_I"], src, INCLINED_TOL),
+        _mpa_check("K_II tip 0 (MPa sqrt m)", r.K[1], r.K_ref["K_II"], src, INCLINED_TOL),
+        _mpa_check("K_I tip 1 (MPa sqrt m)", k1_tip1, r.K_ref["K_I"], src, INCLINED_TOL),
+        _mpa_check("K_II tip 1 (MPa sqrt m)", k2_tip1, r.K_ref["K_II"], src, INCLINED_TOL),
     ]
 
 
@@ -154,22 +192,8 @@ def inclined_mirror(**opts) -> list[Check]:
     r = _inclined(30.0, True, opts)
     src = "mirror symmetry: K_II(-beta) = -K_II(beta)"
     return [
-        Check(
-            "K_II(-30 deg) (MPa sqrt m)",
-            r.K[1] / 1e6,
-            r.K_ref["K_II"] / 1e6,
-            src,
-            INCLINED_TOL,
-            "rel",
-        ),
-        Check(
-            "K_I(-30 deg) (MPa sqrt m)",
-            r.K[0] / 1e6,
-            r.K_ref["K_I"] / 1e6,
-            src,
-            INCLINED_TOL,
-            "rel",
-        ),
+        _mpa_check("K_II(-30 deg) (MPa sqrt m)", r.K[1], r.K_ref["K_II"], src, INCLINED_TOL),
+        _mpa_check("K_I(-30 deg) (MPa sqrt m)", r.K[0], r.K_ref["K_I"], src, INCLINED_TOL),
         Check("sign of K_II(-30 deg)", math.copysign(1.0, r.K[1]), -1.0, src, 0.0, "abs"),
     ]
 
@@ -200,30 +224,25 @@ def edge_shallow(**opts) -> list[Check]:
     ]
 
 
+def _penny(method: str, sif_options: dict):
+    """The penny crack of the two penny cases: radius a in a cube 8a, tip element a/30."""
+    from workbench.fracture.specimens import solve_penny
+
+    return solve_penny(tip_over_a=1 / 30, method=method, sif_options=sif_options)
+
+
+def _surface_crack(method: str, sif_options: dict):
+    """The semicircular surface crack (a/t = 0.2) of the two Newman-Raju cases, tip a/30."""
+    from workbench.fracture.specimens import solve_surface_crack
+
+    return solve_surface_crack(tip_over_a=1 / 30, method=method, sif_options=sif_options)
+
+
 @case("fracture.penny", stage="fracture", quick=False)
 def penny(**opts) -> list[Check]:
     """Penny crack (radius a in a cube 8a): front-mean K_I vs 2 sigma sqrt(a/pi) and its uniformity."""
-    from workbench.fracture.specimens import solve_penny
-
-    r = solve_penny(tip_over_a=1 / 30, sif_options=_sif_opts(opts))
-    return [
-        Check(
-            "mean K_I along the front (MPa sqrt m)",
-            r.K[0] / 1e6,
-            r.K_ref["K_I"] / 1e6,
-            "Sneddon (1946), 2 sigma sqrt(a/pi)",
-            PENNY_TOL,
-            "rel",
-        ),
-        Check(
-            "max |K_I - mean| / mean along the front",
-            r.extra["max_dev"],
-            PENNY_UNIFORM_TOL,
-            "axisymmetry: K_I uniform along the front",
-            0.0,
-            "le",
-        ),
-    ]
+    r = _penny("extrapolation", _sif_opts(opts))
+    return _sneddon_checks(r.K[0], r, r.extra["max_dev"], PENNY_TOL, PENNY_UNIFORM_TOL)
 
 
 @case("fracture.mesh_halving", stage="fracture", quick=False)
@@ -241,14 +260,7 @@ def mesh_halving(**opts) -> list[Check]:
             0.0,
             "le",
         ),
-        Check(
-            "K_I(a/80) / K_Tada",
-            fine.K[0] / fine.K_ref["K_I"],
-            1.0,
-            "Tada et al. (2000) p. 52",
-            SENT_TOL,
-            "rel",
-        ),
+        _over_tada_check("K_I(a/80) / K_Tada", fine.K[0] / fine.K_ref["K_I"], SENT_TOL),
     ]
 
 
@@ -259,22 +271,14 @@ def compliance_vs_extrapolation(**opts) -> list[Check]:
 
     c = sent_compliance_check(0.3, sif_options=_sif_opts(opts))
     return [
-        Check(
+        _mpa_check(
             "K_extrapolation (MPa sqrt m)",
-            c.K_extrapolation / 1e6,
-            c.K_compliance / 1e6,
+            c.K_extrapolation,
+            c.K_compliance,
             "K = sqrt(E' G), G = (1/2) dW/dA (Irwin & Kies 1954)",
             COMPLIANCE_TOL,
-            "rel",
         ),
-        Check(
-            "K_compliance / K_Tada",
-            c.K_compliance / c.K_ref,
-            1.0,
-            "Tada et al. (2000) p. 52",
-            COMPLIANCE_TOL,
-            "rel",
-        ),
+        _over_tada_check("K_compliance / K_Tada", c.K_compliance / c.K_ref, COMPLIANCE_TOL),
     ]
 
 
@@ -286,28 +290,12 @@ SURFACE_TOL = (
 @case("fracture.surface_newman_raju", stage="fracture", quick=False)
 def surface_newman_raju(**opts) -> list[Check]:
     """Semicircular surface crack (a/t = 0.2): K_I at the deepest point and at phi = 10 deg vs Newman-Raju."""
-    from workbench.fracture.specimens import solve_surface_crack
-
-    r = solve_surface_crack(tip_over_a=1 / 30, sif_options=_sif_opts(opts))
-    src = "Newman & Raju (1981), Eng. Fract. Mech. 15, 185"
-    return [
-        Check(
-            "K_I deepest point (MPa sqrt m)",
-            r.K[0] / 1e6,
-            r.K_ref["K_I"] / 1e6,
-            src,
-            SURFACE_TOL,
-            "rel",
-        ),
-        Check(
-            "K_I at phi = 10 deg, near the surface (MPa sqrt m)",
-            r.extra["K_surface_10deg"] / 1e6,
-            r.extra["K_ref_surface_10deg"] / 1e6,
-            src + " (phi = 0 itself is a corner point)",
-            SURFACE_TOL,
-            "rel",
-        ),
-    ]
+    return _newman_raju_checks(
+        _surface_crack("extrapolation", _sif_opts(opts)),
+        SURFACE_TOL,
+        "K_I at phi = 10 deg, near the surface (MPa sqrt m)",
+        NEWMAN_RAJU_SOURCE + " (phi = 0 itself is a corner point)",
+    )
 
 
 CLOSURE_TOL = 0.03  # measured +0.30 % (da = 0.05 a), +0.79 % (da = 0.1 a)
@@ -323,22 +311,14 @@ def closure_vs_extrapolation(**opts) -> list[Check]:
     k_ext = math.sqrt(c.G_extrapolation * c.E_prime)
     k_ref = tada_sent_factor(0.3) * 1e8 * math.sqrt(math.pi * 6e-3)
     return [
-        Check(
+        _mpa_check(
             "sqrt(E' G_extrapolation) (MPa sqrt m)",
-            k_ext / 1e6,
-            c.K_closure / 1e6,
+            k_ext,
+            c.K_closure,
             "K = sqrt(E' G), G from closing the crack on the same mesh (Irwin 1957)",
             CLOSURE_TOL,
-            "rel",
         ),
-        Check(
-            "K_closure / K_Tada",
-            c.K_closure / k_ref,
-            1.0,
-            "Tada et al. (2000) p. 52",
-            CLOSURE_TOL,
-            "rel",
-        ),
+        _over_tada_check("K_closure / K_Tada", c.K_closure / k_ref, CLOSURE_TOL),
     ]
 
 
@@ -380,13 +360,8 @@ def interaction_sent(a_over_w=(0.2, 0.3, 0.5), **opts) -> list[Check]:
         r = _sent(aw, 1 / 40)
         K = _interaction(r, **opts).at(0.5)
         out.append(
-            Check(
-                f"interaction K_I / (sigma sqrt(pi a)) at a/W = {aw}",
-                K[0] / (r.K_ref["K_I"] / r.extra["F_ref"]),
-                r.extra["F_ref"],
-                "Tada, Paris & Irwin (2000) p. 52",
-                M_SENT_TOL,
-                "rel",
+            _tada_factor_check(
+                f"interaction K_I / (sigma sqrt(pi a)) at a/W = {aw}", K[0], r, M_SENT_TOL
             )
         )
     return out
@@ -405,13 +380,8 @@ def interaction_sent_deep(**opts) -> list[Check]:
     r = _sent_deep()
     K = _interaction(r, **opts).at(0.5)
     return [
-        Check(
-            "interaction K_I / (sigma sqrt(pi a)) at a/W = 0.6",
-            K[0] / (r.K_ref["K_I"] / r.extra["F_ref"]),
-            r.extra["F_ref"],
-            "Tada, Paris & Irwin (2000) p. 52",
-            M_SENT_DEEP_TOL,
-            "rel",
+        _tada_factor_check(
+            "interaction K_I / (sigma sqrt(pi a)) at a/W = 0.6", K[0], r, M_SENT_DEEP_TOL
         )
     ]
 
@@ -481,56 +451,22 @@ def interaction_penny(**opts) -> list[Check]:
     """Penny crack (a/30): interaction front-mean K_I vs Sneddon within 1.5 % and uniform within 1.5 %."""
     import numpy as np
 
-    from workbench.fracture.specimens import solve_penny
-
-    r = solve_penny(tip_over_a=1 / 30, method="interaction", sif_options=_m_opts(opts))
+    r = _penny("interaction", _m_opts(opts))
     s = r.sif[0]
     mean = float(np.nanmean(s.K_I))
-    return [
-        Check(
-            "mean K_I along the front (MPa sqrt m)",
-            mean / 1e6,
-            r.K_ref["K_I"] / 1e6,
-            "Sneddon (1946), 2 sigma sqrt(a/pi)",
-            M_PENNY_TOL,
-            "rel",
-        ),
-        Check(
-            "max |K_I - mean| / mean along the front",
-            float(np.nanmax(np.abs(s.K_I - mean)) / mean),
-            M_PENNY_TOL,
-            "axisymmetry: K_I uniform along the front",
-            0.0,
-            "le",
-        ),
-    ]
+    max_deviation = float(np.nanmax(np.abs(s.K_I - mean)) / mean)
+    return _sneddon_checks(mean, r, max_deviation, M_PENNY_TOL, M_PENNY_TOL)
 
 
 @case("fracture.interaction_surface", stage="fracture", quick=False)
 def interaction_surface(**opts) -> list[Check]:
     """Semicircular surface crack: interaction K_I at the deepest point and at phi = 10 deg vs Newman-Raju (3 %)."""
-    from workbench.fracture.specimens import solve_surface_crack
-
-    r = solve_surface_crack(tip_over_a=1 / 30, method="interaction", sif_options=_m_opts(opts))
-    src = "Newman & Raju (1981), Eng. Fract. Mech. 15, 185"
-    return [
-        Check(
-            "K_I deepest point (MPa sqrt m)",
-            r.K[0] / 1e6,
-            r.K_ref["K_I"] / 1e6,
-            src,
-            M_SURFACE_TOL,
-            "rel",
-        ),
-        Check(
-            "K_I at phi = 10 deg (MPa sqrt m)",
-            r.extra["K_surface_10deg"] / 1e6,
-            r.extra["K_ref_surface_10deg"] / 1e6,
-            src,
-            M_SURFACE_TOL,
-            "rel",
-        ),
-    ]
+    return _newman_raju_checks(
+        _surface_crack("interaction", _m_opts(opts)),
+        M_SURFACE_TOL,
+        "K_I at phi = 10 deg (MPa sqrt m)",
+        NEWMAN_RAJU_SOURCE,
+    )
 
 
 # the growth cases register with the fracture cases (the list in verify.core is not ours to edit)
