@@ -54,8 +54,9 @@ def cache(tmp_path_factory):
 def _study_data(study_file: str, **study_over) -> dict:
     data = tomllib.loads((REPO / "studies" / f"{study_file}.toml").read_text())
     data["study"].update(study_over)
-    if study_over.get("chain") == "static":  # the quick statistic over revolutions is dynamic
+    if study_over.get("chain") == "static":  # the statistics over revolutions are dynamic
         data["quick"].get("study", {}).pop("statistic", None)
+        data["study"]["statistic"] = study_over.get("statistic", "max")  # one cycle: its max
     return data
 
 
