@@ -7,7 +7,7 @@ the 5-95 % band of the configured statistic (``study.statistic``, the σmax of t
 the realisations, and whether the paper's value lies inside it.
 
     python studies/realisations.py STUDY.toml [--quick] [-n 5] [--perturbation-urad 1]
-                                   [--jobs N] [--results DIR] [--json]
+                                   [--cases LABEL ...] [--jobs N] [--results DIR] [--json]
 
 Runs one study of N x (cases) cases (``workbench.study.variants``; stage caches shared with
 the paper studies: only the dynamics and the post stage are new) into
@@ -75,6 +75,7 @@ def realisations(
     quick: bool = False,
     results_root: Path | None = None,
     jobs: int = 1,
+    only: list[str] | None = None,
 ) -> dict:
     from workbench.config.core import atomic_write_text, read_toml_file
     from workbench.errors import ConfigError
@@ -84,6 +85,12 @@ def realisations(
     if not (isinstance(n, int) and n >= 2):
         raise ConfigError("n", n, "at least 2 realisations for a band")
     base = load_study(study_path, quick=quick)
+    if only:
+        labels = [c.label for c in base.cases]
+        unknown = [x for x in only if x not in labels]
+        if unknown:
+            raise ConfigError("--cases", unknown, f"labels of the study's cases: {labels}")
+        base.cases = [c for c in base.cases if c.label in only]
     data = read_toml_file(Path(study_path), "study")
     name = f"{base.settings.name}_realisations"
     study = variant_study(
@@ -123,9 +130,10 @@ def main(argv=None) -> int:
     p.add_argument("--perturbation-urad", type=float, default=1.0)
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--results", type=Path, default=None)
+    p.add_argument("--cases", nargs="+", default=None, help="only these case labels")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    out = realisations(a.study, a.n, a.perturbation_urad, a.quick, a.results, a.jobs)
+    out = realisations(a.study, a.n, a.perturbation_urad, a.quick, a.results, a.jobs, a.cases)
     if a.json:
         print(json.dumps(out))
         return 0

@@ -75,6 +75,15 @@ def test_realisations_run_every_case_per_seed_and_band_it(tmp_path, monkeypatch)
     assert c188["paper_inside"] is False and out["cases"]["0.47 mm"]["paper_inside"] is None
     on_disk = json.loads((Path(out["results_dir"]) / "realisations.json").read_text())
     assert on_disk["cases"]["1.88 mm"]["values_mpa"] == [94.0, 95.0, 96.0, 97.0, 98.0]
+    # --cases: only the named cases
+    out = rz.realisations(
+        REPO / "studies" / "crack_depth.toml", 3, 1.0, True, tmp_path, 1, ["1.88 mm"]
+    )
+    assert list(out["cases"]) == ["1.88 mm"] and len(seen[-1].cases) == 3
+    from workbench.errors import ConfigError
+
+    with pytest.raises(ConfigError):
+        rz.realisations(REPO / "studies" / "crack_depth.toml", 3, 1.0, True, tmp_path, 1, ["2 mm"])
 
 
 def test_tornado_varies_one_parameter_at_a_time_and_ranks(tmp_path, monkeypatch):
