@@ -49,6 +49,8 @@ def cache(tmp_path_factory):
 
 def one_case_study(chain: str = "static", **study):
     data = tomllib.loads((REPO / "studies" / "crack_depth.toml").read_text())
+    # one short run or one static cycle: its maximum, not a statistic over cage revolutions
+    data["study"]["statistic"] = "max"
     data["study"].update(chain=chain, values=[1.88], labels=["1.88 mm"], render=False, **study)
     # the study settings are this test's: not the quick statistic over cage revolutions
     data["quick"].get("study", {}).pop("statistic", None)

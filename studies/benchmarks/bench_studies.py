@@ -38,7 +38,9 @@ def load_all(quick: bool, chain: str | None, changed: bool = False):
     for name in STUDIES:
         s = load_study(REPO / "studies" / f"{name}.toml", quick=quick)
         if chain:
-            s.settings = dataclasses.replace(s.settings, chain=chain)
+            # the static chain has one load cycle: its maximum is the statistic
+            stat = "max" if chain == "static" else s.settings.statistic
+            s.settings = dataclasses.replace(s.settings, chain=chain, statistic=stat)
         if changed and name == "crack_angle":
             last = s.cases[-1]
             last.config = set_param(last.config, "cracks[0].angle_deg", 60.0)
