@@ -159,7 +159,7 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     rec = RootStressRecorder(
         model, red, n_candidates=3, front=np.isin(np.arange(k), coolest), group_size=8
     )
-    assert rec._subset and rec._comp is not None
+    assert rec._subset and rec._use_compiled
     for t, y in states:
         rec(t, y)
     st = rec.steps()

@@ -198,7 +198,10 @@ class RootStressRecorder:
     steps the value is the maximum over the candidates and the evaluated groups, a lower
     bound. The maximum principal and opening stress are taken over the same evaluated
     elements. Without an operator (``reduced.root_stress`` only, e.g. ``SyntheticRingCage``)
-    every step calls ``reduced.root_stress``.
+    every step calls ``reduced.root_stress``. ``bound_options`` go to
+    ``root_stress_kernel.StepEvaluator`` (group_size, groups_per_super, force_block,
+    reset_after); ``setup_s`` is the time of the first step (every element evaluated, the
+    bound's data), which ``integrate`` spends before its clock starts.
     """
 
     def __init__(
@@ -251,7 +254,9 @@ class RootStressRecorder:
                 pool[:] = True
         self._pool = pool
         self._subset = self.operator is not None and k > self.n_candidates
-        self._fast = self._comp = None
+        self._fast = None
+        self._use_compiled = False  # forces from model.compiled (read at each step: integrate
+        # refreshes the model, which builds a new CompiledModel)
         if self.operator is not None:
             comp = getattr(model, "compiled", None)
             cage = getattr(model, "cage", None)
@@ -262,7 +267,7 @@ class RootStressRecorder:
                 rows = np.concatenate(
                     (cage.wall_index["plus"], cage.wall_index["minus"], guide)
                 ).astype(int)
-            self._comp = comp if rows is not None else None
+            self._use_compiled = rows is not None
             self._fast = StepEvaluator(
                 self.operator,
                 self.operator.n_modes,
@@ -275,7 +280,7 @@ class RootStressRecorder:
                 force_rows=rows,
                 **bound_options,
             )
-            if self._comp is not None:
+            if self._use_compiled:
                 self._dy = np.empty(lay.size)
 
     @property
@@ -349,7 +354,7 @@ class RootStressRecorder:
         y = np.ascontiguousarray(y, dtype=float)
         if not y.flags.writeable:  # CVODE's read-only view: one numba specialisation only
             y = y.copy()
-        comp = self._comp
+        comp = self.model.compiled if self._use_compiled else None
         if comp is not None:
             if not ev.ready:
                 comp.rhs(t, y, out=self._dy, interface_out=ev.F)
@@ -372,7 +377,8 @@ class RootStressRecorder:
         start = time.perf_counter()
         angle = float(y[self._th])
         t_rec = t + self.t_offset
-        ev, comp = self._fast, self._comp
+        ev = self._fast
+        comp = self.model.compiled if self._use_compiled else None
         if comp is not None and ev.ready:  # the common case, kept short
             if not (y.flags.writeable and y.flags.c_contiguous):  # CVODE's read-only view
                 y = np.array(y, dtype=float)  # (one numba specialisation only)
