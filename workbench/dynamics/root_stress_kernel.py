@@ -321,7 +321,11 @@ def record_step(
                         on = opening(sbuf, 6 * (e - e0), normal)
                         if abs(on) > abs(op_best):
                             op_best = on
-                group_maxima(g, size, vm0, L, is_cand, V, Lam)
+                v = 0.0  # V_g at the new anchor (Lambda_g: same members, unchanged)
+                for e in range(e0, e1):
+                    if not is_cand[e]:
+                        v = max(v, vm0[e])
+                V[g] = v
                 sort_group(g, size, vm0, order)
                 for j in range(x.size):
                     xg[g, j] = x[j]
