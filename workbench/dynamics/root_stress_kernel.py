@@ -75,8 +75,12 @@ else:  # pragma: no cover - numba is optional
     ST_NCAND,  # number of candidates
     ST_SPURIOUS,  # groups flagged only by the distance to x_r since its last move
     ST_RESET,  # spurious flags that move x_r
+    ST_SETTLE,  # settle_s
+    ST_HAS_LAST,  # 1 once a step was recorded
+    ST_LAST_T,  # time and cage angle of the last step
+    ST_LAST_ANGLE,
     ST_SIZE,
-) = range(11)
+) = range(15)
 # indices of the counters ``cnt``
 (
     CNT_GROUP_EVALUATIONS,
@@ -200,6 +204,22 @@ def super_maxima(s, sb, C, Lam, Cs, Lams):
         for b in range(Lams.shape[1]):
             Lams[s, b] = max(Lams[s, b], Lam[g, b])
     Cs[s] = c
+
+
+@njit
+def _set_step(st, t_rec, angle):
+    """The step's time and angle; the reference angle at settle_s once a step reaches it,
+    interpolated between the two steps around settle_s as ``numpy.interp`` does in
+    ``post.statistics.revolution_boundaries``."""
+    settle = st[ST_SETTLE]
+    if st[ST_HAS_REF] == 0.0 and t_rec >= settle:
+        ref = angle
+        t0, a0 = st[ST_LAST_T], st[ST_LAST_ANGLE]
+        if st[ST_HAS_LAST] != 0.0 and t0 < settle < t_rec:
+            ref = (angle - a0) / (t_rec - t0) * (settle - t0) + a0
+        st[ST_ANGLE_REF], st[ST_HAS_REF] = ref, 1.0
+    st[ST_LAST_T], st[ST_LAST_ANGLE], st[ST_HAS_LAST] = t_rec, angle, 1.0
+    st[ST_T], st[ST_ANGLE] = t_rec, angle
 
 
 @njit
@@ -427,12 +447,13 @@ def record_step(
 
 
 @njit
-def record_packed(y, A2, L, Bc, fb, ib):
+def record_packed(y, A2, L, Bc, fb, ib, t_rec, angle):
     """``record_step`` with its small arrays as views of one float and one int buffer (a
     numba call costs ~0.1 us per argument to dispatch; 30 arrays cost more than the bound)."""
     k, m, nb, G, ns = ib[H_K], ib[H_M], ib[H_NB], ib[H_G], ib[H_NSUPER]
     nf, c, ncap = ib[H_NF], ib[H_C], ib[H_NCAP]
     F = fb[ib[H_F] : ib[H_F] + nf * c].reshape((nf, c))
+    _set_step(fb[ib[H_ST] : ib[H_ST] + ST_SIZE], t_rec, angle)
     record_step(
         y,
         ib[H_Q0],
@@ -470,7 +491,7 @@ def record_packed(y, A2, L, Bc, fb, ib):
 
 
 @njit
-def record_packed_rhs(w_i, rhs_args, dy, y, A2, L, Bc, fb, ib):
+def record_packed_rhs(w_i, rhs_args, dy, y, A2, L, Bc, fb, ib, t_rec, angle):
     """``record_packed`` with the interface forces of the compiled right-hand side at y:
     ``rhs_kernel(w_i, y, *rhs_args, dy, F)`` fills F with the forces on the pocket walls
     (plus, minus) and the bore patches (``CompiledModel.rhs``'s ``interface_out``)."""
@@ -480,7 +501,7 @@ def record_packed_rhs(w_i, rhs_args, dy, y, A2, L, Bc, fb, ib):
         for j in range(c):
             F[i, j] = 0.0
     rhs_kernel(w_i, y, *rhs_args, dy, F)
-    record_packed(y, A2, L, Bc, fb, ib)
+    record_packed(y, A2, L, Bc, fb, ib, t_rec, angle)
 
 
 def spectral_block_norms(A: np.ndarray, bstart: np.ndarray) -> np.ndarray:
@@ -588,12 +609,12 @@ class StepEvaluator:
         self.st[ST_LEVEL] = -math.inf
         self.st[ST_REVOLUTION] = -1.0
         self.st[ST_NCAND] = self.n_cand
+        self.st[ST_SETTLE] = self.settle_s
         self.cnt = np.zeros(CNT_SIZE, dtype=np.int64)
         self.out = np.zeros(4)
         self.x = np.zeros(m)
         self.F = np.zeros(self.force_shape)
         self.ready = False
-        self._last = None  # (t, angle) of the last step, for the angle at settle_s
 
     def x_of(self, y: np.ndarray, F: np.ndarray) -> np.ndarray:
         """x (the kernel's column order) of state y under forces F."""
@@ -728,29 +749,17 @@ class StepEvaluator:
             o += a.size
         self.fb, self.ib = fb, ib
 
-    def _set_step(self, t_rec: float, angle: float) -> None:
-        st = self.st
-        if st[ST_HAS_REF] == 0.0 and t_rec >= self.settle_s:
-            # the angle at settle_s, interpolated as post.statistics does
-            ref = angle
-            if self._last is not None and self._last[0] < self.settle_s < t_rec:
-                t0, a0 = self._last
-                ref = float(np.interp(self.settle_s, [t0, t_rec], [a0, angle]))
-            st[ST_ANGLE_REF], st[ST_HAS_REF] = ref, 1.0
-        self._last = (t_rec, angle)
-        st[ST_T], st[ST_ANGLE] = t_rec, angle
-
     def step(self, y, F, t_rec: float, angle: float) -> np.ndarray:
         """``record_step`` with the given forces F (force_shape); returns ``out``."""
-        self._set_step(t_rec, angle)
         self.F[...] = F
-        record_packed(y, self.A2, self.L, self.Bc, self.fb, self.ib)
+        record_packed(y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle)
         return self.out
 
     def step_rhs(self, w_i, rhs_args, dy, y, t_rec: float, angle: float) -> np.ndarray:
         """``record_packed_rhs``: the forces from the compiled right-hand side at y."""
-        self._set_step(t_rec, angle)
-        record_packed_rhs(w_i, rhs_args, dy, y, self.A2, self.L, self.Bc, self.fb, self.ib)
+        record_packed_rhs(
+            w_i, rhs_args, dy, y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle
+        )
         return self.out
 
     @property
