@@ -170,3 +170,67 @@ def test_stress_measures_kernel_matches_numpy():
     assert s1 == pytest.approx(principal_stresses(s)[:, 0].max(), rel=1e-12)
     assert op == pytest.approx(on[np.argmax(np.abs(on))], rel=1e-13)
     assert stress_measures(s, None)[2] == pytest.approx(s1, rel=1e-12)  # no crack normal
+
+
+def test_state_at_a_peak_between_samples_is_recovered_by_reintegration(monkeypatch):
+    """The running maximum at an accepted step between two output samples: the state there,
+    re-integrated from the sample before it (dynamics.peaks.state_at), gives back the
+    recorded root stress (an independent record of the main integration) to the
+    integrators' tolerance, while the nearest output sample does not."""
+    import importlib
+
+    from workbench.dynamics.peaks import revolution_peak_steps, state_at
+
+    sim_mod = importlib.import_module("workbench.dynamics.simulate")  # the module, not the function
+
+    cfg = n1013()
+    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
+    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
+    red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
+    seen = {}
+    dataset_of = sim_mod.simulation_dataset
+
+    def capture(model, res, recorder=None, attrs=None):
+        seen.update(model=model, res=res, rec=recorder)
+        return dataset_of(model, res, recorder, attrs)
+
+    monkeypatch.setattr(sim_mod, "simulation_dataset", capture)
+    sim_mod.simulate(cfg, reduced=red, duration_s=5e-4, output_rate_hz=1e4, progress=False)
+    model, res, rec = seen["model"], seen["res"], seen["rec"]
+    assert rec.samples > 3 * res.t.size  # steps between the samples
+    t_max = rec.t_of_max_s - rec.t_offset
+    assert np.min(np.abs(res.t - t_max)) > 1e-6  # the maximum lies between samples
+    lay = model.layout
+
+    def root_vm(t, y):
+        f = model.interface_forces(t, y)
+        return von_mises(red.root_stress(y[lay.pos("modal")], f, y[lay.vel("cage")][2])).max()
+
+    y = state_at(model, res.t, res.y, t_max, model.atol_from_options(cfg.dynamics))
+    again = root_vm(t_max, y)
+    assert again == pytest.approx(rec.max_pa, rel=2e-3)
+    i = int(np.argmin(np.abs(res.t - t_max)))
+    at_sample = root_vm(res.t[i], res.y[i])
+    assert abs(at_sample - rec.max_pa) > 10 * abs(again - rec.max_pa)
+    # no complete cage revolution in 0.5 ms: no revolution peaks
+    assert revolution_peak_steps(rec.steps()).size == 0
+
+
+def test_revolution_peaks_are_the_largest_step_of_each_complete_revolution():
+    from workbench.contracts import RootStressSteps
+    from workbench.dynamics.peaks import revolution_peak_steps
+
+    t = np.linspace(0.0, 1.0, 4001)
+    angle = 2 * np.pi * 3.5 * t  # 3.5 turns: 3 complete ones after settle 0
+    vm = 1e6 * (1.0 + 0.1 * np.sin(40 * t))
+    hot = [500, 1700, 2600, 3900]  # the last one is in the partial revolution
+    vm[hot] = [5e6, 6e6, 7e6, 9e6]
+    steps = RootStressSteps(
+        time_s=t,
+        von_mises_pa=vm,
+        max_principal_pa=vm,
+        opening_pa=vm,
+        cage_angle_rad=angle,
+        settle_s=0.0,
+    )
+    assert revolution_peak_steps(steps).tolist() == hot[:3]

@@ -37,6 +37,18 @@ step_root_von_mises        step                            Pa      root von Mise
 step_root_max_principal    step                            Pa      root max principal stress at each step
 step_root_opening          step                            Pa      signed opening stress n.sigma.n
 step_cage_angle            step                            rad     cage angle at each step
+peak_time                  revolution                      s       step time of each complete revolution's
+                                                                   largest root stress (after settle_s)
+peak_step_von_mises        revolution                      Pa      that largest root stress, as recorded
+peak_root_von_mises        revolution                      Pa      the same from the re-integrated state
+                                                                   (the reconstruction's check)
+peak_modal_q               revolution, mode                -       modal coordinates at each peak
+peak_interface_force       revolution, interface, xyz      N       interface forces at each peak
+peak_cage_speed            revolution                      rad/s   cage speed at each peak
+peak_root_stress           revolution, root_element_all,   Pa      root stress of every root element at
+                           component                               each peak, static correction included
+peak_recovery_displacement revolution, recovery_node, xyz  m       displacement at the recovery nodes at
+                                                                   each peak, static correction included
 =========================  ==============================  ======  ==========================================
 
 Attributes: ``config_hash``, ``workbench_version``, ``result_format``,
@@ -101,5 +113,30 @@ VARIABLES: dict[str, tuple[tuple[str, ...], str, str]] = {
     "step_root_max_principal": (("step",), "Pa", "crack-root max principal stress"),
     "step_root_opening": (("step",), "Pa", "signed crack-opening stress n.sigma.n"),
     "step_cage_angle": (("step",), "rad", "cage angle at each step"),
+    # the exact state at each complete revolution's root-stress peak (dynamics.peaks)
+    "peak_time": (("revolution",), "s", "step time of each revolution's largest root stress"),
+    "peak_step_von_mises": (("revolution",), "Pa", "recorded root von Mises stress at the peak"),
+    "peak_root_von_mises": (
+        ("revolution",),
+        "Pa",
+        "root von Mises stress of the re-integrated state at the peak",
+    ),
+    "peak_modal_q": (("revolution", "mode"), "kg^0.5 m", "modal coordinates at each peak"),
+    "peak_interface_force": (
+        ("revolution", "interface", "xyz"),
+        "N",
+        "interface forces at each peak (cage frame)",
+    ),
+    "peak_cage_speed": (("revolution",), "rad/s", "cage speed at each peak"),
+    "peak_root_stress": (
+        ("revolution", "root_element_all", "component"),
+        "Pa",
+        "root stress of every root element at each peak, static correction included",
+    ),
+    "peak_recovery_displacement": (
+        ("revolution", "recovery_node", "xyz"),
+        "m",
+        "displacement at the recovery nodes at each peak, static correction included",
+    ),
 }
 REQUIRED = ("cage_speed", "cage_position")

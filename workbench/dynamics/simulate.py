@@ -260,6 +260,8 @@ def simulate(
         )
         attrs["modes_cutoff_hz"] = float(max_hz) if max_hz is not None else 0.0
     ds = simulation_dataset(model, res, recorder, attrs)
+    if flexible:
+        ds = _with_peaks(ds, model, reduced, res, recorder, common["atol"])
     ds.attrs["total_wall_s"] = time.perf_counter() - wall
     cage = model.cage if flexible else None
     if kept is not None:
@@ -270,6 +272,31 @@ def simulate(
     from workbench.dynamics.results import SimulationResult
 
     return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage)
+
+
+def _with_peaks(ds, model, reduced, res, recorder, atol):
+    """``ds`` with the exact state at each revolution's root-stress peak (``dynamics.peaks``)."""
+    import xarray as xr
+
+    from workbench.dynamics.peaks import peak_arrays
+    from workbench.dynamics.results import VARIABLES
+
+    t0 = time.perf_counter()
+    arrays = peak_arrays(model, reduced, res, recorder, atol)
+    if arrays is None:
+        return ds
+    data = {}
+    for name, a in arrays.items():
+        dims, units, desc = VARIABLES[name]
+        data[name] = xr.Variable(dims, a, {"units": units, "long_name": desc})
+    ds = ds.assign(data)
+    if "root_element_all" not in ds.coords:
+        ds = ds.assign_coords(root_element_all=np.asarray(reduced.root_element_ids))
+    ds = ds.assign_coords(recovery_node=np.asarray(reduced.recovery_nodes))
+    rec, vm = arrays["peak_step_von_mises"], arrays["peak_root_von_mises"]
+    ds.attrs["peak_reconstruction_max_rel_error"] = float(np.max(np.abs(vm - rec) / rec))
+    ds.attrs["peak_reconstruction_wall_s"] = time.perf_counter() - t0
+    return ds
 
 
 def _kept_modes(full, sel) -> np.ndarray:
@@ -293,16 +320,19 @@ def _kept_modes(full, sel) -> np.ndarray:
 def _to_full_basis(ds, kept: np.ndarray, n_full: int):
     import xarray as xr
 
-    q = ds["modal_q"].values
-    qf = np.zeros((q.shape[0], n_full))
-    qf[:, kept] = q
-    attrs = dict(
-        ds["modal_q"].attrs,
-        modes_integrated=int(kept.size),
-        note="modes not integrated (above the selection) are zero",
-    )
-    ds = ds.drop_vars("modal_q")
-    ds["modal_q"] = xr.Variable(("time", "mode"), qf, attrs)
+    for name, dim in (("modal_q", "time"), ("peak_modal_q", "revolution")):
+        if name not in ds:
+            continue
+        q = ds[name].values
+        qf = np.zeros((q.shape[0], n_full))
+        qf[:, kept] = q
+        attrs = dict(
+            ds[name].attrs,
+            modes_integrated=int(kept.size),
+            note="modes not integrated (above the selection) are zero",
+        )
+        ds = ds.drop_vars(name)
+        ds[name] = xr.Variable((dim, "mode"), qf, attrs)
     ds.attrs["n_modes"] = int(n_full)
     ds.attrs["n_modes_integrated"] = int(kept.size)
     return ds

@@ -150,6 +150,8 @@ def dynamic_crack_loading(
     cycles = None
     if stress_cycle == "rainflow":
         cycles = spectrum_of_steps(steps, "opening", steps.settle_s)
+    ids = _root_element_ids(ds, reduced)
+    k_peak = None
     if statistic == STATISTIC_MAX:
         i_ref = int(np.nanargmax(sigma))
         sigma_ref, stat, time_s, sigma_pa = float(sigma[i_ref]), None, t, sigma
@@ -158,10 +160,25 @@ def dynamic_crack_loading(
         sl = steps_crack_loading(steps, measure, statistic)
         i_ref = _nearest_sample(t, sl.instants_s["t_max"])
         sigma_ref, stat, time_s, sigma_pa = sl.sigma_ref_pa, sl.statistic, sl.time_s, sl.sigma_pa
-        source = sl.source + f"; fields at the output sample t = {t[i_ref]:.6g} s"
+        k_peak = _peak_of(ds, sl.instants_s["t_max"])
+        if k_peak is None:
+            source = sl.source + f"; fields at the output sample t = {t[i_ref]:.6g} s"
+        else:
+            source = sl.source + (
+                f"; fields at that revolution's peak t = {float(ds['peak_time'][k_peak]):.6g} s "
+                "(state re-integrated from the sample before it, static correction included)"
+            )
     q_ref = np.asarray(ds[MODAL_Q].values[i_ref], dtype=float)
-    u = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes))).reshape(-1)
-    peak = int(np.nanargmax(stress_measure(tensors[i_ref], measure, normal)))
+    if k_peak is None:
+        instant = float(t[i_ref])
+        root_now = tensors[i_ref]
+        u_modal = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes)))
+        u = u_modal.reshape(-1)
+        displacement = {"t_max": u}
+    else:
+        instant, root_now, u, u_modal = _fields_at_peak(ds, reduced, mesh, ids, k_peak)
+        displacement = {"t_max": u, "t_max_modal": u_modal}
+    peak = int(np.nanargmax(stress_measure(root_now, measure, normal)))
     return CrackLoading(
         time_s=np.asarray(time_s, dtype=float),
         sigma_pa=np.asarray(sigma_pa, dtype=float),
@@ -171,12 +188,43 @@ def dynamic_crack_loading(
         statistic=stat,
         cycles=cycles,
         settle_s=0.0 if steps is None else float(steps.settle_s),
-        instants_s={"t_max": float(t[i_ref])},
-        root_tensors_pa={"t_max": tensors[i_ref]},
-        displacement_m={"t_max": u},
-        root_element_ids=_root_element_ids(ds, reduced),
+        instants_s={"t_max": instant},
+        root_tensors_pa={"t_max": root_now},
+        displacement_m=displacement,
+        root_element_ids=ids,
         peak_element_voigt_pa=tensors[:, peak],
     )
+
+
+PEAK_TIME = "peak_time"  # dynamics.peaks: the exact state at each revolution's peak
+
+
+def _peak_of(ds, t_max: float) -> int | None:
+    """The revolution peak of the dataset at ``t_max`` (the same step), else None."""
+    if PEAK_TIME not in ds:
+        return None
+    tp = np.asarray(ds[PEAK_TIME].values, dtype=float)
+    k = int(np.argmin(np.abs(tp - t_max)))
+    return k if abs(tp[k] - t_max) <= 1e-12 * max(1.0, abs(t_max)) else None
+
+
+def _fields_at_peak(ds, reduced, mesh, ids: np.ndarray, k: int):
+    """(instant, root tensors of ``ids``, displacement for K, modal displacement) at peak k.
+
+    The root tensors and the displacement at the recovery nodes (crack faces, front, root)
+    are the dynamics stage's, with the static correction of the modes it did not
+    integrate; elsewhere the displacement is the modes' (Phi q), which is also the field
+    of the nephograms (``t_max_modal``: continuous over the whole mesh)."""
+    q = np.asarray(ds["peak_modal_q"].values[k], dtype=float)
+    u_modal = np.asarray(reduced.recover_displacement(q, np.arange(mesh.n_nodes)), dtype=float)
+    u_modal = u_modal.reshape(-1, 3)
+    u = u_modal.copy()
+    rec_nodes = np.asarray(ds["recovery_node"].values, dtype=np.int64)
+    u[rec_nodes] = np.asarray(ds["peak_recovery_displacement"].values[k], dtype=float)
+    all_ids = np.asarray(ds["root_element_all"].values, dtype=np.int64)
+    pos = {int(e): i for i, e in enumerate(all_ids)}
+    root = np.asarray(ds["peak_root_stress"].values[k], dtype=float)[[pos[int(e)] for e in ids]]
+    return float(ds[PEAK_TIME].values[k]), root, u.reshape(-1), u_modal.reshape(-1)
 
 
 def _root_element_ids(ds, reduced) -> np.ndarray:

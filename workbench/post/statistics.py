@@ -14,6 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# the revolutions are counted by the one rule the dynamics stage also uses for its peaks
+from workbench.dynamics.peaks import revolution_boundaries
 from workbench.errors import ConfigError
 
 TWO_PI = 2.0 * math.pi
@@ -77,48 +79,6 @@ def _check_history(time_s, sigma_pa, cage_angle_rad) -> tuple[np.ndarray, np.nda
     if not np.all(np.isfinite(a)):
         raise ConfigError("cage_angle_rad", "non-finite values", "finite angles")
     return t, s, a
-
-
-def _cumulative_angle(angle: np.ndarray) -> np.ndarray:
-    """The angle as a cumulative record: a wrapped one (inside one turn, with jumps of
-    about 2 pi) is unwrapped; a cumulative one is returned unchanged (unwrapping it would
-    corrupt steps longer than pi)."""
-    wrapped = (
-        angle.min() >= -math.pi - 1e-9
-        and angle.max() <= TWO_PI + 1e-9
-        and np.any(np.abs(np.diff(angle)) > math.pi)
-    )
-    return np.unwrap(angle) if wrapped else angle
-
-
-def revolution_boundaries(time_s, cage_angle_rad, settle_s: float) -> np.ndarray:
-    """Times at which the cage has turned k * 2 pi (k = 0, 1, ...) since ``settle_s``.
-
-    The angle may be cumulative or wrapped into one turn (then it is unwrapped), referred to its value at ``settle_s`` (linear interpolation between steps),
-    and taken in absolute value so either sense of rotation counts. Crossing times
-    are linearly interpolated between the samples that bracket them. Returns the
-    boundaries t_0 = settle_s < t_1 < ... < t_n of the n complete revolutions.
-    """
-    t = np.asarray(time_s, dtype=float).ravel()
-    a = _cumulative_angle(np.asarray(cage_angle_rad, dtype=float).ravel())
-    if not (t[0] <= settle_s < t[-1]):
-        raise ConfigError("settle_s", settle_s, f"inside the record [{t[0]:.6g}, {t[-1]:.6g}) s")
-    turned = np.abs(a - np.interp(settle_s, t, a))
-    # Running maximum: a backward jitter does not un-count a revolution.
-    after = t >= settle_s
-    progress = np.maximum.accumulate(np.where(after, turned, 0.0))
-    n_rev = int(math.floor(progress[-1] / TWO_PI + 1e-12))
-    bounds = [float(settle_s)]
-    for k in range(1, n_rev + 1):
-        target = k * TWO_PI
-        i = int(
-            np.searchsorted(progress, target, side="left")
-        )  # first sample with progress >= target
-        i = min(max(i, 1), t.size - 1)
-        p0, p1 = progress[i - 1], progress[i]
-        frac = 1.0 if p1 <= p0 else (target - p0) / (p1 - p0)
-        bounds.append(float(t[i - 1] + min(max(frac, 0.0), 1.0) * (t[i] - t[i - 1])))
-    return np.asarray(bounds)
 
 
 def revolution_extremes(time_s, sigma_pa, cage_angle_rad, settle_s: float) -> RevolutionExtremes:

@@ -204,7 +204,8 @@ def crack_loading(ctx: CaseContext, sim) -> tuple[CrackLoading, np.ndarray, str]
                 settings.statistic,
             ),
         )
-        u = loading.displacement_m["t_max"]
+        # the modes' field (continuous over the mesh; K takes the statically corrected one)
+        u = loading.displacement_m.get("t_max_modal", loading.displacement_m["t_max"])
         # sum_k Psi_k q_k with Psi = S Phi, evaluated as S (Phi q): the same product, cheaper order
         field = ctx.timed(
             "stress_field",
