@@ -158,6 +158,23 @@ def test_smoothing_keeps_low_orders_and_removes_scatter():
     np.testing.assert_allclose(G.smooth_along_front(ring, Kc, 4)[:, 0], Kc[:, 0], atol=1e-12)
 
 
+def test_smoothing_can_leave_out_free_surface_end_stations():
+    """An 18x outlier at each end (the cage's bore and outer stations) bends the fit over the
+    whole front unless the end stations are left out of it; then the quadratic is recovered
+    at every station, the ends included (extrapolated)."""
+    z = np.linspace(0, 1, 41)
+    pts = np.stack([0 * z, 0 * z, z], 1)
+    K = np.zeros((1, 41, 3))
+    K[0, :, 0] = 1 + 0.2 * z**2
+    K[0, [0, -1], 0] = 18.0
+    with_ends = G.smooth_along_front(pts, K, 4)[0, :, 0]
+    without = G.smooth_along_front(pts, K, 4, exclude_ends=1)[0, :, 0]
+    assert np.abs(with_ends - (1 + 0.2 * z**2))[1:-1].max() > 0.3
+    np.testing.assert_allclose(without, 1 + 0.2 * z**2, atol=1e-9)
+    with pytest.raises(ConfigError, match="smooth_exclude_ends"):
+        G.GrowthOptions(da_max=1e-3, C=1e-11, m=3.0, smooth_exclude_ends=-1).validate()
+
+
 def test_distance_to_polyline():
     line = np.array([[0.0, 0, 0], [1.0, 0, 0], [1.0, 1.0, 0]])
     assert G.distance_to_polyline(np.array([0.5, -0.3, 0]), line) == pytest.approx(0.3)

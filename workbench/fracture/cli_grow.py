@@ -13,7 +13,9 @@ crack lengths (a public interface). Steps are saved in ``--workdir``
 resumes from them.
 
 ``workbench grow cage [case options] [--da MM] [--steps N] [--json]`` grows
-the cage's crack under the static pocket load case (``cage_growth_problem``):
+the cage's crack under the static pocket load case (``cage_growth_problem``),
+the crack surface rebuilt from every front so that the path follows the
+kinks (``--straight``: a planar crack remeshed at the grown depth):
 same JSON keys, plus Y_fe (K_I/(sigma_ref sqrt(pi a)) per step), Tada's
 edge-strip tension and bending factors, the paper's 1.1215, sigma_ref and the
 paper-form life.
@@ -132,6 +134,11 @@ def _run_sent(args) -> int:
 
 
 # ----------------------------------------------------------------- the cage
+# Stations at each end of the cage front (on the bore and the outer surface) left out of the
+# K fit along the front (GrowthOptions.smooth_exclude_ends): the M-integral's domain is cut by
+# the free surface there (measured on the 1.0 mm quick mesh, 45 deg crack: 18x the interior
+# K_I at the end station, 1.4x at the next, the third within 2 %).
+CAGE_SMOOTH_EXCLUDE_ENDS = 2
 CAGE_FORCE_N = 50.0  # N, the static chain's default roller push (study.StaticLoad, ASSUMED there)
 
 
@@ -161,6 +168,12 @@ def register_cage(sub) -> None:
         metavar="MM",
         help="stop when the ligament ahead of the front is below this (default 7 front sizes)",
     )
+    c.add_argument(
+        "--straight",
+        action="store_true",
+        help="keep the crack straight (remesh the planar crack at the grown depth) instead of"
+        " following the kinked path",
+    )
     c.add_argument("--workdir", type=Path, default=None, help="folder of the per-step files")
     c.add_argument(
         "--render", action="store_true", help="render the front polylines (PyVista, off-screen)"
@@ -169,59 +182,86 @@ def register_cage(sub) -> None:
     c.set_defaults(func=_run_cage)
 
 
-def cage_growth_problem(cfg, pocket_force_n: float, cache_dir=None):
+def cage_crack_measures(cfg, crack_index: int = 0):
+    """(size(front), ligament(front)) in m for a (possibly kinked) sharp cage crack.
+
+    size: distance of the front's mean point from the corner line (the crack mouth),
+    = the depth for a straight crack. ligament: the remaining beam thickness ahead
+    of the deepest station along the beam's through-thickness direction (the cage
+    axis for a side beam, the circumferential direction for a cross beam), divided
+    by cos(angle) so that a straight crack gets ``crack_ligament - depth``.
+    """
+    import numpy as np
+
+    from workbench.mesh.cage import crack_frame
+
+    crack = cfg.cracks[crack_index]
+    fr = crack_frame(cfg.cage, crack)
+    origin, radial = fr.origin * 1e-3, fr.radial
+    through = fr.axial_out if crack.location == "side_beam" else fr.circ_away
+    t = crack.beam_thickness_mm(cfg.cage) * 1e-3
+    cos_a = max(math.cos(math.radians(crack.angle_deg)), 1e-6)
+
+    def size(front):
+        x = np.asarray(front).mean(axis=0) - origin
+        return float(np.linalg.norm(x - (x @ radial) * radial))
+
+    def ligament(front):
+        return float((t - np.max((np.asarray(front) - origin) @ through)) / cos_a)
+
+    return size, ligament
+
+
+def cage_growth_problem(
+    cfg, pocket_force_n: float, cache_dir=None, follow_kink: bool = True, solver=None
+):
     """A ``growth.GrowthProblem`` of the sharp cage crack of ``cfg`` under the static pocket load case.
 
-    The cage mesher builds a straight through crack of a given depth: the
-    mesher of this problem remeshes the cage at depth d0 + the mean advance
-    of the planned front along the initial e1 (the front is regularised to
-    the mesher's crack family: the kink and the front's shape are not
-    followed). Load: ``fe.load_cases.pocket_load_case`` with ``pocket_force_n``
-    (one cycle 0 -> F, R = 0); the bearing-chain loads are not used yet.
+    follow_kink=True (default): the mesher builds the crack surface from the whole
+    front history, the initial straight front and every grown front advanced along
+    its kinked direction (``mesh_cage(..., crack_paths=...)``, ruled strips between
+    successive fronts, refined at the last one): the path follows the kinks.
+    follow_kink=False: the mesher remeshes the straight crack family at the depth
+    ``size(front)`` (the kink is reported, not followed).
+    Load: ``fe.load_cases.pocket_load_case`` with ``pocket_force_n`` (one cycle
+    0 -> F, R = 0), or ``solver(mesh) -> [u, ...]`` if given.
+    size / ligament: ``cage_crack_measures``.
     """
     import dataclasses
 
-    import numpy as np
-
     from workbench.fe.load_cases import pocket_load_case
     from workbench.fe.model import FEModel
-    from workbench.fracture.checks import crack_ligament
     from workbench.fracture.growth import GrowthProblem
     from workbench.mesh.cache import build_cage_mesh
 
     crack = cfg.cracks[0]
     mesh0, _ = build_cage_mesh(cfg, cache_dir)
     cf0 = mesh0.crack_fronts[0]
-    e1 = cf0.e1.mean(axis=0)
-    e1 /= np.linalg.norm(e1)
-    x0 = cf0.points.mean(axis=0)
-    d0 = crack.depth_mm * 1e-3
-    lig = crack_ligament(cfg)
-
-    def size(front):
-        return d0 + float(np.mean((front - x0) @ e1))
+    size, ligament = cage_crack_measures(cfg)
 
     def mesher(fronts):
         if len(fronts) == 1:
             return mesh0
-        depth_mm = size(fronts[-1]) * 1e3
-        c = cfg.with_crack(depth_mm=depth_mm)
+        if follow_kink:
+            return build_cage_mesh(cfg, cache_dir, crack_paths={0: list(fronts)})[0]
+        c = cfg.with_crack(depth_mm=size(fronts[-1]) * 1e3)
         return build_cage_mesh(dataclasses.replace(c).validate(), cache_dir)[0]
 
-    def solver(mesh):
+    def pocket_solver(mesh):
         fe = FEModel(mesh, cfg.cage_material)
         u, _ = pocket_load_case(mesh, fe, crack, pocket_force_n, cfg.cage.n_pockets)
         return [u]
 
+    tag = "path" if follow_kink else "straight"
     return GrowthProblem(
         cf0.points.copy(),
         mesher,
-        solver,
+        solver if solver is not None else pocket_solver,
         crack_size=size,
-        ligament=lambda f: lig - size(f),
+        ligament=ligament,
         E=cfg.cage_material.E,
         nu=cfg.cage_material.nu,
-        name=f"cage_{mesh0.meta.get('hash', 'nohash')}_F{pocket_force_n:g}",
+        name=f"cage_{mesh0.meta.get('hash', 'nohash')}_F{pocket_force_n:g}_{tag}",
     )
 
 
@@ -266,7 +306,9 @@ def _run_cage(args) -> int:
     mat = get_material(cfg.fracture.material)
     h = cfg.mesh.crack_front_size_mm
     min_lig = (args.min_ligament if args.min_ligament is not None else 7 * h) * 1e-3
-    problem = cage_growth_problem(cfg, args.pocket_force, args.cache_dir)
+    problem = cage_growth_problem(
+        cfg, args.pocket_force, args.cache_dir, follow_kink=not args.straight
+    )
     opts = GrowthOptions(
         da_max=args.da * 1e-3,
         C=mat.paris.C_si,
@@ -274,6 +316,7 @@ def _run_cage(args) -> int:
         K_C=mat.K_C,
         steps=args.steps,
         min_ligament=min_lig,
+        smooth_exclude_ends=CAGE_SMOOTH_EXCLUDE_ENDS,
     )
     wd = _workdir(args, problem.name + f"_da{args.da:g}_n{args.steps}")
     res = grow(problem, opts, workdir=wd)
@@ -296,8 +339,13 @@ def _run_cage(args) -> int:
                 f"static pocket load case: {args.pocket_force:g} N roller push on the cracked pocket's"
                 " wall, opposite pocket held, one cycle 0 -> F (the bearing-chain loads come later)"
             ),
-            "front_model": "straight through crack remeshed at the grown depth (the cage mesher's"
-            " crack family); kink angles are reported, not followed",
+            "front_model": (
+                "kinked path: the crack surface is rebuilt from every front, each advanced along"
+                " its MTS-kinked direction (ruled strips between successive fronts)"
+                if not args.straight
+                else "straight through crack remeshed at the grown depth; kink angles are"
+                " reported, not followed"
+            ),
             "note": note,
             "sigma_ref_mpa": sigma_ref / 1e6,
             "sigma_ref": "max principal stress at the root of the 0.1 mm slot of the initial depth",

@@ -196,6 +196,11 @@ class GrowthOptions:
     # scatter of K on an unstructured tet mesh (about +-1 %) would otherwise make the
     # leading station a noise maximum (docs/theory/fracture.md).
     smooth: int = 4
+    # open fronts: stations left out of that fit at each end, their K taken from the fit's
+    # extrapolation. The M-integral's domain is cut by the free surface at a front that ends
+    # on one (the cage's through crack: 18x the interior K_I at the bore station, measured),
+    # and one such outlier would bend a degree-4 fit over the whole front. 0 = fit all.
+    smooth_exclude_ends: int = 0
 
     def validate(self) -> None:
         for name in ("da_max", "C", "m"):
@@ -208,6 +213,10 @@ class GrowthOptions:
             raise ConfigError("kink", self.kink, f"must be one of {list(KINK_CRITERIA)}")
         if not (isinstance(self.smooth, int) and self.smooth >= 0):
             raise ConfigError("smooth", self.smooth, "must be an integer >= 0 (0 = no smoothing)")
+        if not (isinstance(self.smooth_exclude_ends, int) and self.smooth_exclude_ends >= 0):
+            raise ConfigError(
+                "smooth_exclude_ends", self.smooth_exclude_ends, "must be an integer >= 0"
+            )
         if not (self.K_C > 0):
             raise ConfigError("K_C", self.K_C, "must be positive (Pa sqrt m)")
 
@@ -224,16 +233,24 @@ class GrowthOptions:
             },
             "min_ligament": self.min_ligament,
             "smooth": self.smooth,
+            **(
+                {"smooth_exclude_ends": self.smooth_exclude_ends}
+                if self.smooth_exclude_ends
+                else {}
+            ),
         }
         return json.dumps(d, sort_keys=True)
 
 
 # ----------------------------------------------------------------- one step's physics
-def smooth_along_front(points: np.ndarray, K: np.ndarray, degree: int) -> np.ndarray:
+def smooth_along_front(
+    points: np.ndarray, K: np.ndarray, degree: int, exclude_ends: int = 0
+) -> np.ndarray:
     """K (..., ns, 3) fitted along the front by least squares.
 
     Open front: a polynomial of ``degree`` in the normalised arc length
-    (Legendre basis on [-1, 1]); closed front (``interaction._is_closed``):
+    (Legendre basis on [-1, 1]), fitted to the stations without ``exclude_ends``
+    at each end and evaluated at all of them; closed front (``interaction._is_closed``):
     a Fourier series in the arc-length angle with harmonics up to ``degree``.
     The degree is capped so that the fit keeps at least twice as many stations as terms.
     """
@@ -252,10 +269,15 @@ def smooth_along_front(points: np.ndarray, K: np.ndarray, degree: int) -> np.nda
         A = np.stack(cols, axis=1)
     else:
         x = 2 * s / s[-1] - 1 if s[-1] > 0 else np.zeros(ns)
-        n = max(0, min(degree, ns // 2 - 1))
+        e = min(int(exclude_ends), max(0, (ns - 2) // 2))
+        n = max(0, min(degree, (ns - 2 * e) // 2 - 1))
         A = np.polynomial.legendre.legvander(x, n)
+        fit = slice(e, ns - e)
     flat = np.moveaxis(K, -2, 0).reshape(ns, -1)
-    coef, *_ = np.linalg.lstsq(A, flat, rcond=None)
+    if not _is_closed(points):
+        coef, *_ = np.linalg.lstsq(A[fit], flat[fit], rcond=None)
+    else:
+        coef, *_ = np.linalg.lstsq(A, flat, rcond=None)
     return np.moveaxis((A @ coef).reshape(np.moveaxis(K, -2, 0).shape), 0, -2)
 
 
@@ -361,7 +383,11 @@ def _evaluate(problem: GrowthProblem, opts: GrowthOptions, fronts: list, step: i
                 idx = np.arange(len(v))
                 v[bad] = np.interp(idx[bad], idx[~bad], v[~bad])
     cf = mesh.crack_fronts[0]
-    Ksm = smooth_along_front(cf.points, K, opts.smooth) if opts.smooth > 0 else K
+    Ksm = (
+        smooth_along_front(cf.points, K, opts.smooth, opts.smooth_exclude_ends)
+        if opts.smooth > 0
+        else K
+    )
     Kmax_j = np.einsum("jp,pnc->jnc", opts.load.c_max, Ksm)  # (classes, ns, 3)
     Kmin_j = np.einsum("jp,pnc->jnc", opts.load.c_min, Ksm)
     dKI = Kmax_j[..., 0] - np.maximum(Kmin_j[..., 0], 0.0)  # closure below K_I = 0

@@ -127,17 +127,44 @@ def check_mesh_volume(mesh: Mesh, cfg: WorkbenchConfig) -> float:
     return err
 
 
+CRACK_PATH_VERSION = "path-1"  # bump when the grown-path surface (mesh.crack_path) changes
+
+
+def crack_paths_key(crack_paths) -> dict | None:
+    """The JSON-able part of a mesh key for grown crack paths (fronts rounded to 1 nm), or None."""
+    if not crack_paths:
+        return None
+    import numpy as np
+
+    return {
+        "crack_paths": {
+            str(i): [np.round(np.asarray(f, dtype=float), 9).tolist() for f in fronts]
+            for i, fronts in sorted(dict(crack_paths).items())
+        },
+        "version": CRACK_PATH_VERSION,
+    }
+
+
 def build_cage_mesh(
-    cfg: WorkbenchConfig, cache_dir: str | os.PathLike | None = None, progress: bool = False
+    cfg: WorkbenchConfig,
+    cache_dir: str | os.PathLike | None = None,
+    progress: bool = False,
+    crack_paths=None,
 ) -> tuple[Mesh, bool]:
     """The mesh of ``cfg``'s cage and cracks, from the cache or freshly built.
 
     Returns ``(mesh, cache_hit)``. ``mesh.meta`` holds the key (``"hash"``),
     the cache file (``"mesh_file"``) and the build timings. ``cfg`` is validated first.
+    ``crack_paths`` ({crack index: fronts (m)}, ``mesh_cage``) makes a grown, non-planar
+    crack; its fronts join the key.
     """
     cfg.validate()
     key = mesh_key(cfg)
-    path = cache_file(cfg, cache_dir)
+    extra = crack_paths_key(crack_paths)
+    if extra is not None:
+        key = config_hash(key, extra)
+    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    path = folder / f"{key}.npz"
     t0 = time.perf_counter()
     mesh = load_if_current(path, Mesh.load, key, "hash", "mesh")
     if mesh is not None:
@@ -150,7 +177,7 @@ def build_cage_mesh(
         return mesh, True
     check_mesh_size(cfg)  # before gmsh allocates: refuse what the machine cannot hold
     clean_stale_temp_files(path.parent)
-    mesh = mesh_cage(cfg, progress=progress)
+    mesh = mesh_cage(cfg, progress=progress, crack_paths=crack_paths)
     check_mesh_volume(mesh, cfg)
     mesh.meta.update(
         {

@@ -330,6 +330,35 @@ def _classify_surfaces(
     return groups
 
 
+def _front_edges_near(gmsh, edges, samples_mm: np.ndarray) -> list[int]:
+    """Edges whose end points and mid point lie within ``FRONT_EDGE_TOL_MM`` of the polyline ``samples_mm``."""
+    from workbench.mesh.crack_path import FRONT_EDGE_TOL_MM
+
+    def near(x):
+        a, b = samples_mm[:-1], samples_mm[1:]
+        ab = b - a
+        t = np.clip(np.einsum("ij,ij->i", x - a, ab) / np.einsum("ij,ij->i", ab, ab), 0, 1)
+        return float(np.min(np.linalg.norm(a + t[:, None] * ab - x, axis=1))) <= FRONT_EDGE_TOL_MM
+
+    out = []
+    for e in sorted(edges):
+        lo, hi = gmsh.model.getParametrizationBounds(1, e)
+        mid = np.array(gmsh.model.getValue(1, e, [(lo[0] + hi[0]) / 2]))
+        if all(near(x) for x in [*_vertices(gmsh, 1, e), mid]):
+            out.append(e)
+    return out
+
+
+def _orient_crack_surfaces(gmsh, tags: list[int], path) -> None:
+    """Reverse the mesh of every crack surface whose triangles face against its strip's normal,
+    so that the Crack plugin sees one positive side over all the strips."""
+    for t in tags:
+        n = gt._surface_mean_normal([t])
+        com = np.array(gmsh.model.occ.getCenterOfMass(2, t))
+        if float(n @ path.strip_normal(com)) < 0:
+            gmsh.model.mesh.reverse([(2, t)])
+
+
 # ---------------------------------------------------------------- builder
 def _stage(progress: bool, msg: str, t0: float) -> None:
     line = f"[mesh {time.perf_counter() - t0:6.2f} s] {msg}"
@@ -349,10 +378,46 @@ def front_zone_radius(opts, depth_mm: float) -> float:
     return min(FRONT_ZONE_FACTOR * opts.crack_front_size_mm, FRONT_ZONE_MAX_OVER_DEPTH * depth_mm)
 
 
-def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
+def wall_range_along_corner(cage: CageGeometry, fr: CrackFrame) -> tuple[float, float]:
+    """(h_bore, h_outer) mm: where the corner line origin + h radial meets the bore and the outer cylinder."""
+    o, r = fr.origin[:2], fr.radial[:2]
+    b = float(o @ r)
+    return tuple(
+        -b + math.sqrt(b * b - (float(o @ o) - R * R))
+        for R in (cage.inner_diameter_mm / 2, cage.outer_diameter_mm / 2)
+    )
+
+
+def _crack_paths(cage, cracks, frames, crack_paths) -> dict:
+    """``crack_paths`` (crack index -> fronts in m) as ``CrackPathSurface`` objects, checked."""
+    from workbench.mesh.crack_path import CrackPathSurface
+
+    out = {}
+    for i, fronts in dict(crack_paths or {}).items():
+        field = f"crack_paths[{i}]"
+        if not (isinstance(i, int) and 0 <= i < len(cracks)):
+            raise ConfigError(field, i, f"must name a crack index in [0, {len(cracks) - 1}]")
+        if not cracks[i].sharp:
+            raise ConfigError(
+                field, cracks[i].width_mm, "a grown path needs a sharp crack (width 0)"
+            )
+        height = cage.radial_thickness_mm + 2 * MARGIN_MM
+        wall = wall_range_along_corner(cage, frames[i])
+        out[i] = CrackPathSurface(list(fronts), frames[i], height, wall, field)
+    return out
+
+
+def mesh_cage(cfg: WorkbenchConfig, progress: bool = False, crack_paths=None) -> Mesh:
     """Build the gmsh model of ``cfg``'s cage and cracks and mesh it (no cache).
 
-    Raises ``MeshError`` (with gmsh's message) if the booleans or the mesher fail.
+    ``crack_paths``: optional {crack index: [F_0, F_1, ..., F_k]}, the fronts (m, (s, 3)
+    each, from the bore to the outer surface) of a grown sharp crack: its surface is
+    the planar crack up to F_0 and ruled strips between successive fronts
+    (``workbench.mesh.crack_path``); the front and its refinement are at F_k. Without
+    it every sharp crack is the planar rectangle of its ``CrackSpec``.
+
+    Raises ``MeshError`` (with gmsh's message) if the booleans or the mesher fail,
+    ``ConfigError`` for a path that crosses itself, folds back or leaves the cage.
     """
     cage, cracks, opts = cfg.cage, list(cfg.cracks), cfg.mesh
     if cage.n_pockets == 0 and cracks:
@@ -360,6 +425,7 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
     for i, c in enumerate(cracks):
         c.validate(cage, f"cracks[{i}]")
     check_cracks_apart(cage, cracks)
+    paths = _crack_paths(cage, cracks, [crack_frame(cage, c) for c in cracks], crack_paths)
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     with gt.gmsh_session(threads=opts.threads, verbose=False, name="cage") as gmsh:
@@ -383,17 +449,32 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
                 (i, c, f) for i, (c, f) in enumerate(zip(cracks, frames, strict=True)) if c.sharp
             ]
             crack_surfs: dict[int, list[int]] = {}
+            if paths:
+                occ.synchronize()
+                for p in paths.values():
+                    p.check_inside(gmsh, vol)
             if sharp:
-                rects = [(2, _crack_rectangle(occ, cage, c, f)) for _, c, f in sharp]
-                out, out_map = occ.fragment([(3, vol)], rects)
+                tools, owner = [], []
+                for i, c, f in sharp:
+                    tags = (
+                        paths[i].add_to_occ(occ)
+                        if i in paths
+                        else [_crack_rectangle(occ, cage, c, f)]
+                    )
+                    tools += [(2, t) for t in tags]
+                    owner += [i] * len(tags)
+                out, out_map = occ.fragment([(3, vol)], tools)
                 vols = [t for d, t in out_map[0] if d == 3]
                 if len(vols) != 1:
                     raise MeshError(f"embedding the cracks left {len(vols)} volumes, expected one")
                 vol = vols[0]
                 ri, ro = cage.inner_diameter_mm / 2, cage.outer_diameter_mm / 2
-                for (i, _, _), pieces in zip(sharp, out_map[1:], strict=True):
+                by_crack: dict[int, list] = {}
+                for i, pieces in zip(owner, out_map[1:], strict=True):
+                    by_crack.setdefault(i, []).extend(pieces)
+                for i, pieces in by_crack.items():
                     keep, drop = [], []
-                    for d, t in pieces:
+                    for d, t in dict.fromkeys(pieces):
                         x, y, _ = occ.getCenterOfMass(d, t)
                         (keep if ri < math.hypot(x, y) < ro else drop).append((d, t))
                     if not keep:
@@ -401,8 +482,9 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
                     crack_surfs[i] = [t for _, t in keep]
                     if drop:
                         occ.remove(drop, recursive=True)
+
             occ.synchronize()
-        except MeshError:
+        except (MeshError, ConfigError):
             raise
         except Exception as err:
             raise gt.gmsh_failure("building the cage geometry", err) from err
@@ -429,8 +511,11 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
                         [(2, s) for s in crack_surfs[i]], combined=True, oriented=False
                     )
                 }
-                tip = f.origin + c.depth_mm * f.d
-                fc = [e for e in edges if _on_line(_vertices(gmsh, 1, e), tip, f.radial, 1e-3)]
+                if i in paths:
+                    fc = _front_edges_near(gmsh, edges, paths[i].last_front_samples())
+                else:
+                    tip = f.origin + c.depth_mm * f.d
+                    fc = [e for e in edges if _on_line(_vertices(gmsh, 1, e), tip, f.radial, 1e-3)]
                 open_edges = sorted(edges - set(fc))
                 pg = gmsh.model.addPhysicalGroup(2, crack_surfs[i], name=f"_crack_{i}_surface")
                 ob = gmsh.model.addPhysicalGroup(1, open_edges, name=f"_crack_{i}_open")
@@ -453,9 +538,8 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
                 raise MeshError(f"crack {i}: the front curve was not found")
             front_curves[i] = fc
             gmsh.model.addPhysicalGroup(1, fc, name=names.crack_front(i))
-            zone = (
-                front_zone_radius(opts, c.depth_mm) if c.sharp else 0.0
-            )  # slots: unchanged (DistMin 0)
+            depth = paths[i].depth_mm() if i in paths else c.depth_mm
+            zone = front_zone_radius(opts, depth) if c.sharp else 0.0  # slots: DistMin 0
             zones.append(zone)
             fields.append(
                 gt.refine_near(
@@ -479,6 +563,8 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
         timings["mesh"] = time.perf_counter() - t0 - timings["geometry"]
         _stage(progress, "3D mesh generated", t0)
 
+        for i, p in paths.items():  # one orientation over the strips (the Crack plugin's sides)
+            _orient_crack_surfaces(gmsh, crack_surfs[i], p)
         for i, (pg, ob) in crack_groups.items():
             res = gt.apply_crack_plugin(pg, ob)
             gt.name_crack_faces(
@@ -486,12 +572,17 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
             )
         mesh = gt.mesh_from_gmsh(scale=1e-3)
         gmsh_version = gmsh.__version__
-    # the fronts are straight (radial) lines: stations are ordered by projection
+    # the fronts are straight (radial) lines or gently curved ones (grown paths):
+    # stations are ordered by projection on the principal axis
     for i, c in enumerate(cracks):
         f = frames[i]
         nodes = mesh.node_sets[names.crack_front(i)]
+        normal, hint = f.normal, f.d
+        if i in paths:  # the last strip's normal and advance at each station
+            order = gt.order_polyline(nodes, mesh.points)
+            normal, hint = paths[i].last_front_frame(mesh.points[order] * 1e3)
         cf = gt.crack_front(
-            mesh, nodes, normal=f.normal, inward_hint=f.d, sharp=c.sharp, width=c.width_mm * 1e-3
+            mesh, nodes, normal=normal, inward_hint=hint, sharp=c.sharp, width=c.width_mm * 1e-3
         )
         mesh.crack_fronts.append(cf)
         mesh.node_sets[names.crack_front(i)] = cf.nodes.copy()
@@ -506,6 +597,15 @@ def mesh_cage(cfg: WorkbenchConfig, progress: bool = False) -> Mesh:
             "front_zone_radius_mm": zones,
         }
     )
+    if paths:
+        mesh.meta["crack_paths"] = {
+            str(i): {
+                "n_fronts": p.n_fronts,
+                "depth_mm": p.depth_mm(),
+                "fit_residual_mm": p.fit_residual_mm,
+            }
+            for i, p in paths.items()
+        }
     _stage(progress, f"{mesh.n_nodes} nodes, {mesh.n_elements} tetrahedra", t0)
     return mesh
 
