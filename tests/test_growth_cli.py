@@ -46,7 +46,13 @@ def test_bad_options_exit_2_with_one_line(extra, capsys):
 
 @pytest.mark.parametrize(
     "extra",
-    [["--da", "0"], ["--pocket-force", "-5"], ["--steps", "0"], ["--no-crack"]],
+    [
+        ["--da", "0"],
+        ["--pocket-force", "-5"],
+        ["--steps", "0"],
+        ["--no-crack"],
+        ["--front-zone", "-1"],
+    ],
 )
 def test_cage_bad_options_exit_2_before_meshing(extra, capsys):
     assert main(["grow", "cage", *extra]) == 2
@@ -69,3 +75,19 @@ def test_cage_growth_json_and_image(tmp_path, capsys):
     assert d["life_paper_form_cycles"] > 0 and d["sigma_ref_mpa"] > 0
     assert (tmp_path / "fronts.png").stat().st_size > 1000
     assert (tmp_path / "Y_a.png").exists() and (tmp_path / "cage_growth.json").exists()
+
+
+def test_growth_front_zone_defaults_to_ten_front_sizes_within_the_mesher_cap():
+    """The growth mesh keeps the M-integral tube (6 h) inside a 10 h zone; the mesher's cap
+    min(20 h, a/4) still applies to a shallow crack; a case or option value wins; the zone
+    changes the mesh key (and the mesh: tests/test_mesh_front_zone.py)."""
+    from workbench.config import n1013
+    from workbench.fracture.cli_grow import growth_mesh_config
+    from workbench.mesh.cache import mesh_key
+
+    cfg = n1013().with_crack(width_mm=0.0).validate()  # 1.88 mm, h = 0.03 mm
+    assert growth_mesh_config(cfg).mesh.front_zone_radius_mm == pytest.approx(0.30)
+    shallow = cfg.with_crack(depth_mm=0.47).validate()
+    assert growth_mesh_config(shallow).mesh.front_zone_radius_mm == pytest.approx(0.1175)
+    assert growth_mesh_config(cfg, 0.2).mesh.front_zone_radius_mm == 0.2
+    assert mesh_key(growth_mesh_config(cfg)) != mesh_key(cfg)

@@ -139,6 +139,14 @@ def _run_sent(args) -> int:
 # the free surface there (measured on the 1.0 mm quick mesh, 45 deg crack: 18x the interior
 # K_I at the end station, 1.4x at the next, the third within 2 %).
 CAGE_SMOOTH_EXCLUDE_ENDS = 2
+# Constant-size zone around the growing cage front: GROWTH_FRONT_ZONE_FACTOR front sizes
+# (MeshOptions.front_zone_radius_mm, unless the case or --front-zone sets it), capped by the
+# mesher's default min(20 h, a/4). The M-integral tube ends at 6 h (interaction.DEFAULT_TUBE),
+# inside the zone; the default 20 h zone serves the displacement extrapolation's [2h, 20h]
+# window and holds most of the nodes (paper resolution: 182k nodes with it). Measured on the
+# 1.0 mm mesh, h = 0.03 mm, 1.88 mm crack: mean K_I 0.3311 (20 h zone, 102k nodes), 0.3284
+# (12 h, 72k), 0.3286 (10 h, 57k), 0.3252 MPa sqrt m (8 h, 45k) (docs/performance.md).
+GROWTH_FRONT_ZONE_FACTOR = 10.0
 CAGE_FORCE_N = 50.0  # N, the static chain's default roller push (study.StaticLoad, ASSUMED there)
 
 
@@ -167,6 +175,14 @@ def register_cage(sub) -> None:
         default=None,
         metavar="MM",
         help="stop when the ligament ahead of the front is below this (default 7 front sizes)",
+    )
+    c.add_argument(
+        "--front-zone",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="radius of the constant-size zone around the front (default"
+        f" {GROWTH_FRONT_ZONE_FACTOR:g} front sizes, at most the mesher's min(20 h, a/4))",
     )
     c.add_argument(
         "--straight",
@@ -210,6 +226,27 @@ def cage_crack_measures(cfg, crack_index: int = 0):
         return float((t - np.max((np.asarray(front) - origin) @ through)) / cos_a)
 
     return size, ligament
+
+
+def growth_mesh_config(cfg, front_zone_mm: float | None = None):
+    """``cfg`` with the growth's constant-size front zone: ``front_zone_mm`` if given, else the
+    case's ``mesh.front_zone_radius_mm`` if set, else min(``GROWTH_FRONT_ZONE_FACTOR`` h, the
+    mesher's default ``front_zone_radius``)."""
+    import dataclasses
+
+    from workbench.mesh.cage import front_zone_radius
+
+    if front_zone_mm is None:
+        if cfg.mesh.front_zone_radius_mm is not None:
+            return cfg
+        h = cfg.mesh.crack_front_size_mm
+        front_zone_mm = min(
+            GROWTH_FRONT_ZONE_FACTOR * h, front_zone_radius(cfg.mesh, cfg.cracks[0].depth_mm)
+        )
+    if not (math.isfinite(front_zone_mm) and front_zone_mm >= 0):
+        raise ConfigError("--front-zone", front_zone_mm, "must be a length >= 0 mm")
+    mesh = dataclasses.replace(cfg.mesh, front_zone_radius_mm=float(front_zone_mm))
+    return dataclasses.replace(cfg, mesh=mesh).validate()
 
 
 def cage_growth_problem(
@@ -303,6 +340,7 @@ def _run_cage(args) -> int:
             raise ConfigError(name, v, "must be positive")
     if args.steps < 1:
         raise ConfigError("--steps", args.steps, "must be >= 1")
+    cfg = growth_mesh_config(cfg, args.front_zone)
     mat = get_material(cfg.fracture.material)
     h = cfg.mesh.crack_front_size_mm
     min_lig = (args.min_ligament if args.min_ligament is not None else 7 * h) * 1e-3
