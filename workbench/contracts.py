@@ -177,7 +177,10 @@ class CrackLoading:
     instants_s         name -> time of the instants that matter ("t_max", ...)
     root_tensors_pa    name -> (k, 6) root-element stress at that instant
     displacement_m     name -> (3 n_nodes,) displacement field at that instant (for K)
-    interface_loads_n  name -> (r, 3) interface forces at that instant (for the growth loop)
+    interface_loads_n  name -> (r, 3) interface forces at that instant (for the growth loop),
+                       cage frame, rows in the order of ``interface_names``
+    interface_names    (r,) the interface patch names (``reduction.interfaces.find_interfaces``)
+    cage_speed_rad_s   name -> cage angular speed at that instant (the centrifugal load)
     source             "dynamic" or "static", and what produced it
     root_element_ids   (k,) the mesh elements of the rows of ``root_tensors_pa``
     peak_element_voigt_pa (nt, 6) history of the root element that peaks at "t_max" (None: not kept)
@@ -195,5 +198,7 @@ class CrackLoading:
     root_tensors_pa: dict[str, np.ndarray] = field(default_factory=dict)
     displacement_m: dict[str, np.ndarray] = field(default_factory=dict)
     interface_loads_n: dict[str, np.ndarray] = field(default_factory=dict)
+    interface_names: tuple[str, ...] = ()
+    cage_speed_rad_s: dict[str, float] = field(default_factory=dict)
     root_element_ids: np.ndarray | None = None
     peak_element_voigt_pa: np.ndarray | None = None

@@ -176,6 +176,33 @@ def register_cage(sub) -> None:
         metavar="MM",
         help="stop when the ligament ahead of the front is below this (default 7 front sizes)",
     )
+    ch = c.add_argument_group("loads from the bearing chain (default: the static pocket load case)")
+    ch.add_argument(
+        "--dataset",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="simulation dataset (cases/<id>/dataset.nc of a dynamic study): the pocket and guide"
+        " forces at the instant of the extreme root stress",
+    )
+    ch.add_argument(
+        "--stress-cycle",
+        choices=("rainflow", "zero_to_max"),
+        default="rainflow",
+        help="with --dataset: the rainflow classes of the opening stress (default) or one"
+        " cycle 0 -> sigma_ref",
+    )
+    ch.add_argument(
+        "--statistic",
+        default="max",
+        help="with --dataset: which root stress picks the instant (study.statistic; default max)",
+    )
+    ch.add_argument(
+        "--measure",
+        choices=("von_mises", "max_principal", "opening"),
+        default="von_mises",
+        help="with --dataset: the root-stress measure (study.sigma_measure; default von_mises)",
+    )
     c.add_argument(
         "--front-zone",
         type=float,
@@ -249,8 +276,72 @@ def growth_mesh_config(cfg, front_zone_mm: float | None = None):
     return dataclasses.replace(cfg, mesh=mesh).validate()
 
 
+def growth_loading(cfg, args):
+    """The ``cage_loads.GrowthLoading`` of ``grow cage``: the bearing chain's loads when
+    ``--dataset`` is given (its reduction options define the interface patches; its cage must
+    be the case's), else the static pocket load case."""
+    import hashlib
+
+    from workbench.fracture.cage_loads import chain_growth_loading, static_growth_loading
+
+    if args.dataset is None:
+        return static_growth_loading(cfg, args.pocket_force)
+    from workbench.dynamics.results import SimulationResult
+    from workbench.errors import CacheError
+    from workbench.mesh.cache import build_cage_mesh
+
+    path = Path(args.dataset)
+    if not path.is_file():
+        raise ConfigError("--dataset", str(path), "must be a simulation dataset file (dataset.nc)")
+    try:
+        sim = SimulationResult.load(path)
+    except (CacheError, OSError, ValueError) as err:
+        raise ConfigError(
+            "--dataset", str(path), f"must be a readable simulation ({err})"
+        ) from None
+    cfg = chain_config(cfg, sim, str(path))
+    mesh0, _ = build_cage_mesh(cfg, args.cache_dir)
+    loading = chain_growth_loading(
+        cfg,
+        sim,
+        mesh0,
+        measure=args.measure,
+        stress_cycle=args.stress_cycle,
+        statistic=args.statistic,
+    )
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()[:10]
+    loading.meta.update({"dataset": str(path), "key": digest})
+    return loading
+
+
+def chain_config(cfg, sim, where: str):
+    """``cfg`` with the reduction options of the simulation ``sim`` (they define its interface
+    patches); ``ConfigError`` if ``sim`` was run for another cage geometry."""
+    import dataclasses
+
+    from workbench.config.core import asdict_clean
+
+    raw = sim.dataset.attrs.get("config_json")
+    if not raw:
+        return cfg
+    d = json.loads(raw)
+    if "cage" in d and d["cage"] != asdict_clean(cfg.cage):
+        raise ConfigError(
+            "--dataset", where, "was simulated for another cage geometry than the case's"
+        )
+    red = d.get("reduction") or {}
+    known = {f.name for f in dataclasses.fields(cfg.reduction)}
+    changes = {k: v for k, v in red.items() if k in known}
+    return dataclasses.replace(cfg, reduction=dataclasses.replace(cfg.reduction, **changes))
+
+
 def cage_growth_problem(
-    cfg, pocket_force_n: float, cache_dir=None, follow_kink: bool = True, solver=None
+    cfg,
+    pocket_force_n: float,
+    cache_dir=None,
+    follow_kink: bool = True,
+    solver=None,
+    load_tag: str = "custom",
 ):
     """A ``growth.GrowthProblem`` of the sharp cage crack of ``cfg`` under the static pocket load case.
 
@@ -261,17 +352,16 @@ def cage_growth_problem(
     follow_kink=False: the mesher remeshes the straight crack family at the depth
     ``size(front)`` (the kink is reported, not followed).
     Load: ``fe.load_cases.pocket_load_case`` with ``pocket_force_n`` (one cycle
-    0 -> F, R = 0), or ``solver(mesh) -> [u, ...]`` if given.
+    0 -> F, R = 0), or ``solver(mesh) -> [u, ...]`` if given (e.g. the bearing chain's,
+    ``cage_loads.chain_growth_loading``; ``load_tag`` then joins the problem's name).
     size / ligament: ``cage_crack_measures``.
     """
     import dataclasses
 
-    from workbench.fe.load_cases import pocket_load_case
-    from workbench.fe.model import FEModel
+    from workbench.fracture.cage_loads import static_growth_loading
     from workbench.fracture.growth import GrowthProblem
     from workbench.mesh.cache import build_cage_mesh
 
-    crack = cfg.cracks[0]
     mesh0, _ = build_cage_mesh(cfg, cache_dir)
     cf0 = mesh0.crack_fronts[0]
     size, ligament = cage_crack_measures(cfg)
@@ -284,16 +374,15 @@ def cage_growth_problem(
         c = cfg.with_crack(depth_mm=size(fronts[-1]) * 1e3)
         return build_cage_mesh(dataclasses.replace(c).validate(), cache_dir)[0]
 
-    def pocket_solver(mesh):
-        fe = FEModel(mesh, cfg.cage_material)
-        u, _ = pocket_load_case(mesh, fe, crack, pocket_force_n, cfg.cage.n_pockets)
-        return [u]
-
     tag = "path" if follow_kink else "straight"
+    if solver is None:
+        solver = static_growth_loading(cfg, pocket_force_n).solver
+    else:
+        tag += f"_{load_tag}"
     return GrowthProblem(
         cf0.points.copy(),
         mesher,
-        solver if solver is not None else pocket_solver,
+        solver,
         crack_size=size,
         ligament=ligament,
         E=cfg.cage_material.E,
@@ -344,8 +433,14 @@ def _run_cage(args) -> int:
     mat = get_material(cfg.fracture.material)
     h = cfg.mesh.crack_front_size_mm
     min_lig = (args.min_ligament if args.min_ligament is not None else 7 * h) * 1e-3
+    loading = growth_loading(cfg, args)
     problem = cage_growth_problem(
-        cfg, args.pocket_force, args.cache_dir, follow_kink=not args.straight
+        cfg,
+        args.pocket_force,
+        args.cache_dir,
+        follow_kink=not args.straight,
+        solver=loading.solver if loading.source == "dynamic" else None,
+        load_tag=f"{loading.source}_{loading.meta.get('key', '')}",
     )
     opts = GrowthOptions(
         da_max=args.da * 1e-3,
@@ -355,11 +450,15 @@ def _run_cage(args) -> int:
         steps=args.steps,
         min_ligament=min_lig,
         smooth_exclude_ends=CAGE_SMOOTH_EXCLUDE_ENDS,
+        load=loading.block,
     )
     wd = _workdir(args, problem.name + f"_da{args.da:g}_n{args.steps}")
     res = grow(problem, opts, workdir=wd)
     d = res.as_dict()
-    sigma_ref = slot_root_stress(cfg, args.pocket_force, args.cache_dir)
+    if loading.source == "dynamic":  # the chain's sigma_max at the paper's 0.1 mm slot root
+        sigma_ref = loading.meta["sigma_ref_mpa"] * 1e6
+    else:
+        sigma_ref = slot_root_stress(cfg, args.pocket_force, args.cache_dir)
     a = np.array(d["a_mm"]) * 1e-3
     K = np.array(d["K_I_max"]) * 1e6
     from workbench.fracture.checks import crack_ligament
@@ -373,10 +472,9 @@ def _run_cage(args) -> int:
     d.update(
         {
             "path_file": str(wd / "path.npz"),
-            "loads": (
-                f"static pocket load case: {args.pocket_force:g} N roller push on the cracked pocket's"
-                " wall, opposite pocket held, one cycle 0 -> F (the bearing-chain loads come later)"
-            ),
+            "load_source": loading.source,
+            "loads": loading.description,
+            "load_meta": loading.meta,
             "front_model": (
                 "kinked path: the crack surface is rebuilt from every front, each advanced along"
                 " its MTS-kinked direction (ruled strips between successive fronts)"
@@ -386,7 +484,12 @@ def _run_cage(args) -> int:
             ),
             "note": note,
             "sigma_ref_mpa": sigma_ref / 1e6,
-            "sigma_ref": "max principal stress at the root of the 0.1 mm slot of the initial depth",
+            "sigma_ref": (
+                f"the chain's sigma_ref ({loading.meta.get('statistic')} of the"
+                f" {loading.meta.get('measure')} root stress of its case)"
+                if loading.source == "dynamic"
+                else "max principal stress at the root of the 0.1 mm slot of the initial depth"
+            ),
             "Y_fe": Y_fe,
             "Y_tada_tension": [float(strip(x)) for x in a],
             "Y_tada_bending": [float(edge_crack_strip_bending(x / W)) for x in a],
@@ -474,7 +577,7 @@ def plot_cage_growth(d: dict, folder: Path) -> list[Path]:
     fig.savefig(p1, dpi=120)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(d["cycles"], a, "o-", label="FE growth (static pocket load case)")
+    ax.plot(d["cycles"], a, "o-", label=f"FE growth ({d.get('load_source', 'static')} loads)")
     ax.set_xlabel("cycles N")
     ax.set_ylabel("crack depth a (mm)")
     ax.set_title(f"paper-form life {d['life_paper_form_cycles']:.3g} cycles", fontsize=9)

@@ -47,6 +47,7 @@ STATISTIC_MAX = "max"  # σ_ref = the largest root stress over the output sample
 STATISTICS = (STATISTIC_MAX, *STATISTICS_OF_STEPS)
 MODAL_Q = "modal_q"  # the dataset variable of the cage modal coordinates (time, mode)
 ROOT_STRESS = "root_stress"  # (time, root_element, component) Pa, Voigt
+INTERFACE_FORCE = "interface_force"  # (time, interface, xyz) N, cage frame
 
 
 def root_element_ids(mesh, crack_index: int = 0) -> np.ndarray:
@@ -126,6 +127,12 @@ def dynamic_crack_loading(
     the output sample at (or nearest to) the instant of σ_ref. ``stress_cycle =
     "rainflow"``: the cycles of the signed opening stress of the per-step record after its
     settle time (``post.cycles.spectrum_of_steps``).
+
+    The interface forces (``dataset["interface_force"]``, cage frame) and the cage speed at
+    the instant of σ_ref fill ``interface_loads_n["t_max"]``, ``interface_names`` and
+    ``cage_speed_rad_s["t_max"]`` when the dataset has them (the loads of the growth loop,
+    which remeshes). ``reduced=None`` skips the displacement recovery
+    (``displacement_m`` then empty).
     """
     if stress_cycle not in STRESS_CYCLES:
         raise ConfigError("study.stress_cycle", stress_cycle, f"one of {list(STRESS_CYCLES)}")
@@ -159,8 +166,18 @@ def dynamic_crack_loading(
         i_ref = _nearest_sample(t, sl.instants_s["t_max"])
         sigma_ref, stat, time_s, sigma_pa = sl.sigma_ref_pa, sl.statistic, sl.time_s, sl.sigma_pa
         source = sl.source + f"; fields at the output sample t = {t[i_ref]:.6g} s"
-    q_ref = np.asarray(ds[MODAL_Q].values[i_ref], dtype=float)
-    u = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes))).reshape(-1)
+    displacement = {}
+    if reduced is not None:
+        q_ref = np.asarray(ds[MODAL_Q].values[i_ref], dtype=float)
+        u = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes))).reshape(-1)
+        displacement = {"t_max": u}
+    iface, iface_names = {}, ()
+    if INTERFACE_FORCE in ds:
+        iface = {"t_max": np.asarray(ds[INTERFACE_FORCE].values[i_ref], dtype=float)}
+        if "interface" in ds[INTERFACE_FORCE].coords:
+            iface_names = tuple(str(x) for x in ds[INTERFACE_FORCE].coords["interface"].values)
+        elif reduced is not None:
+            iface_names = tuple(reduced.interface_names)
     peak = int(np.nanargmax(stress_measure(tensors[i_ref], measure, normal)))
     return CrackLoading(
         time_s=np.asarray(time_s, dtype=float),
@@ -173,7 +190,12 @@ def dynamic_crack_loading(
         settle_s=0.0 if steps is None else float(steps.settle_s),
         instants_s={"t_max": float(t[i_ref])},
         root_tensors_pa={"t_max": tensors[i_ref]},
-        displacement_m={"t_max": u},
+        displacement_m=displacement,
+        interface_loads_n=iface,
+        interface_names=iface_names,
+        cage_speed_rad_s=(
+            {"t_max": float(ds["cage_speed"].values[i_ref])} if "cage_speed" in ds else {}
+        ),
         root_element_ids=_root_element_ids(ds, reduced),
         peak_element_voigt_pa=tensors[:, peak],
     )
@@ -185,6 +207,8 @@ def _root_element_ids(ds, reduced) -> np.ndarray:
     all the reduced model's root elements."""
     if "root_element" in ds[ROOT_STRESS].coords:
         return np.asarray(ds[ROOT_STRESS].coords["root_element"].values, dtype=np.int64)
+    if reduced is None:
+        return None
     return np.asarray(reduced.root_element_ids, dtype=np.int64)
 
 
