@@ -10,7 +10,7 @@ load average before and after. Baseline named in the same run: the solve
 whole step.
 
     python studies/benchmarks/bench_growth_step.py [--size 0.5] [--front-size 0.03]
-        [--depth 1.88] [--zone MM] [--threads 2] [--json]
+        [--depth 1.88] [--zone MM] [--refinement MM] [--threads 2] [--json]
 
 ``--zone`` is ``MeshOptions.front_zone_radius_mm`` (default: the mesher's
 auto zone min(20 h, a/4)); ``--threads`` sets gmsh's and MKL's threads (the
@@ -32,6 +32,9 @@ def _args(argv=None):
     p.add_argument("--front-size", type=float, default=0.03, help="size at the front (mm)")
     p.add_argument("--depth", type=float, default=1.88, help="sharp crack depth (mm)")
     p.add_argument("--zone", type=float, default=None, help="constant-size zone radius (mm)")
+    p.add_argument(
+        "--refinement", type=float, default=None, help="refinement radius (mm; default the case's)"
+    )
     p.add_argument("--threads", type=int, default=2, help="gmsh and MKL threads")
     p.add_argument("--force", type=float, default=50.0, help="pocket force (N)")
     p.add_argument("--json", action="store_true")
@@ -62,6 +65,8 @@ def main(argv=None) -> int:
         front_zone_radius_mm=args.zone,
         threads=args.threads,
     )
+    if args.refinement is not None:
+        mesh_opts = dataclasses.replace(mesh_opts, refinement_radius_mm=args.refinement)
     cfg = dataclasses.replace(cfg, mesh=mesh_opts).validate()
     mat = cfg.cage_material
 
