@@ -500,7 +500,13 @@ def _run_cage(args) -> int:
         }
     )
     if args.render:
-        d["image"] = str(render_fronts(res, wd / "fronts.png"))
+        from workbench.mesh.cage import crack_frame, wall_range_along_corner
+
+        fr = crack_frame(cfg.cage, cfg.cracks[0])
+        mid = 0.5 * sum(wall_range_along_corner(cfg.cage, fr))
+        d["image"] = str(
+            render_fronts(res, wd / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3)
+        )
     d["plots"] = [str(p) for p in plot_cage_growth(d, wd)]
     from workbench.config.core import atomic_write_text
 
@@ -522,11 +528,13 @@ def _run_cage(args) -> int:
     return 0
 
 
-def render_fronts(res, path: Path) -> Path:
-    """The front polylines of every step, rendered off-screen with PyVista (``pv.Plotter(off_screen=True)``).
+def render_fronts(res, path: Path, mouth=None) -> Path:
+    """The crack path, rendered off-screen with PyVista (``pv.Plotter(off_screen=True)``).
 
-    Seen along the crack normal e2 (the crack plane faces the camera), e1 up;
-    blue = the initial front, red = the last.
+    Left: the front polylines of every step seen along the initial crack normal e2
+    (the crack plane faces the camera), e1 up. Right: the path seen along the front
+    (the initial tangent e3): each front is nearly a point there, so the kinks show;
+    ``mouth`` (3,) m, if given, starts the path. Blue = the initial front, red = the last.
     """
     import numpy as np
     import pyvista as pv
@@ -534,18 +542,29 @@ def render_fronts(res, path: Path) -> Path:
     fronts = [s.front * 1e3 for s in res.steps]
     e1 = res.steps[0].e1.mean(axis=0)
     e2 = res.steps[0].e2.mean(axis=0)
-    pl = pv.Plotter(off_screen=True, window_size=(900, 700))
+    e3 = np.cross(e1, e2)
+    pl = pv.Plotter(off_screen=True, window_size=(1400, 650), shape=(1, 2))
     n = len(fronts)
-    for k, pts in enumerate(fronts):
-        c = k / max(n - 1, 1)
-        pl.add_mesh(pv.lines_from_points(pts), color=(c, 0.2, 1 - c), line_width=5)
-    pl.add_text("crack fronts per step (mm), seen along the crack normal", font_size=10)
-    pl.show_bounds(xtitle="x (mm)", ytitle="y (mm)", ztitle="z (mm)", font_size=8)
     centre = np.concatenate(fronts).mean(axis=0)
-    pl.camera.focal_point = centre
-    pl.camera.position = centre + 10.0 * e2 / np.linalg.norm(e2)
-    pl.camera.up = e1 / np.linalg.norm(e1)
-    pl.reset_camera()
+    mids = [f[len(f) // 2] for f in fronts]
+    if mouth is not None:
+        mids = [np.asarray(mouth) * 1e3, *mids]
+    for view, (normal, title) in enumerate(
+        ((e2, "fronts seen along the crack normal (mm)"), (e3, "path seen along the front (mm)"))
+    ):
+        pl.subplot(0, view)
+        for k, pts in enumerate(fronts):
+            c = k / max(n - 1, 1)
+            pl.add_mesh(pv.lines_from_points(pts), color=(c, 0.2, 1 - c), line_width=5)
+        if view == 1 and len(mids) > 1:
+            pl.add_mesh(pv.lines_from_points(np.array(mids)), color="black", line_width=2)
+        pl.add_text(title, font_size=10)
+        pl.show_bounds(xtitle="x (mm)", ytitle="y (mm)", ztitle="z (mm)", font_size=8)
+        pl.camera.focal_point = centre
+        pl.camera.position = centre + 10.0 * normal / np.linalg.norm(normal)
+        pl.camera.up = e1 / np.linalg.norm(e1) if view == 0 else e2 / np.linalg.norm(e2)
+        pl.enable_parallel_projection()
+        pl.reset_camera()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     pl.screenshot(str(path))
