@@ -91,3 +91,22 @@ def test_growth_front_zone_defaults_to_ten_front_sizes_within_the_mesher_cap():
     assert growth_mesh_config(shallow).mesh.front_zone_radius_mm == pytest.approx(0.1175)
     assert growth_mesh_config(cfg, 0.2).mesh.front_zone_radius_mm == 0.2
     assert mesh_key(growth_mesh_config(cfg)) != mesh_key(cfg)
+
+
+@pytest.mark.slow
+def test_cage_growth_paper_mesh_one_kinked_step(tmp_path, capsys):
+    """The paper's mesh (0.5 mm, 0.03 mm at the front, 10 h front zone), the 1.88 mm crack, one
+    0.1 mm step along the MTS kink (several minutes, ~3.5 GB): the path-following front turns
+    the lead station's kink toward zero, the crack deepens by at most Delta a_max and the
+    interaction integral stays a small part of the solve."""
+    argv = ["grow", "cage", "--crack-depth", "1.88", "--da", "0.1", "--steps", "1"]
+    argv += ["--workdir", str(tmp_path), "--json"]
+    assert main(argv) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["load_source"] == "static" and "kinked path" in d["front_model"]
+    a0, a1 = d["a_mm"]
+    assert 0 < a1 - a0 <= 0.1 + 1e-9
+    k0, k1 = d["kink_deg"]
+    assert abs(k0) > 5.0 and abs(k1) < 0.5 * abs(k0)
+    for s in d["seconds"]:
+        assert s["sif"] < 0.10 * s["solve"]
