@@ -43,7 +43,7 @@ FRONT_EDGE_TOL_MM = 5e-3  # distance (mm) within which a crack edge counts as th
 def fit_front(points_mm: np.ndarray, origin: np.ndarray, axis: np.ndarray, field: str):
     """A front polyline (k, 3) mm as a function h -> (len(h), 3): least-squares Legendre fit in
     h = (x - origin) . axis (degree min(FIT_DEGREE, k // 4, k - 1), at least 1). Returns
-    (F, h_min, h_max, max residual mm)."""
+    (F, h_min, h_max, max residual mm, the three Legendre fits)."""
     p = np.asarray(points_mm, dtype=float)
     if p.ndim != 2 or p.shape[1] != 3 or len(p) < 2 or not np.all(np.isfinite(p)):
         raise ConfigError(field, np.shape(p), "must be a finite (k >= 2, 3) front polyline")
