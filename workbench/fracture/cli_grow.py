@@ -12,13 +12,15 @@ crack lengths (a public interface). Steps are saved in ``--workdir``
 (default ``$WORKBENCH_CACHE/grow/<name>`` or ``./grow/<name>``) and a rerun
 resumes from them.
 
-``workbench grow cage [case options] [--da MM] [--steps N] [--json]`` grows
-the cage's crack under the static pocket load case (``cage_growth_problem``),
-the crack surface rebuilt from every front so that the path follows the
-kinks (``--straight``: a planar crack remeshed at the grown depth):
-same JSON keys, plus Y_fe (K_I/(sigma_ref sqrt(pi a)) per step), Tada's
-edge-strip tension and bending factors, the paper's 1.1215, sigma_ref and the
-paper-form life.
+``workbench grow cage [case options] [--da MM] [--steps N] [--dataset FILE] [--json]``
+grows the cage's crack (``cage_growth_problem``) under the bearing chain's loads
+(``--dataset``: pocket and guide forces at the instant of the extreme root
+stress, cycles from the rainflow spectrum; ``fracture.cage_loads``) or, without
+it, the static pocket load case; ``load_source`` says which. The crack surface
+is rebuilt from every front so that the path follows the kinks (``--straight``:
+a planar crack remeshed at the grown depth). Same JSON keys, plus Y_fe
+(K_I/(sigma_ref sqrt(pi a)) per step), Tada's edge-strip tension and bending
+factors, the paper's 1.1215, sigma_ref and the paper-form life.
 """
 
 from __future__ import annotations
