@@ -12,11 +12,15 @@ crack lengths (a public interface). Steps are saved in ``--workdir``
 (default ``$WORKBENCH_CACHE/grow/<name>`` or ``./grow/<name>``) and a rerun
 resumes from them.
 
-``workbench grow cage [case options] [--da MM] [--steps N] [--json]`` grows
-the cage's crack under the static pocket load case (``cage_growth_problem``):
-same JSON keys, plus Y_fe (K_I/(sigma_ref sqrt(pi a)) per step), Tada's
-edge-strip tension and bending factors, the paper's 1.1215, sigma_ref and the
-paper-form life.
+``workbench grow cage [case options] [--da MM] [--steps N] [--dataset FILE] [--json]``
+grows the cage's crack (``cage_growth_problem``) under the bearing chain's loads
+(``--dataset``: pocket and guide forces at the instant of the extreme root
+stress, cycles from the rainflow spectrum; ``fracture.cage_loads``) or, without
+it, the static pocket load case; ``load_source`` says which. The crack surface
+is rebuilt from every front so that the path follows the kinks (``--straight``:
+a planar crack remeshed at the grown depth). Same JSON keys, plus Y_fe
+(K_I/(sigma_ref sqrt(pi a)) per step), Tada's edge-strip tension and bending
+factors, the paper's 1.1215, sigma_ref and the paper-form life.
 """
 
 from __future__ import annotations
@@ -132,6 +136,19 @@ def _run_sent(args) -> int:
 
 
 # ----------------------------------------------------------------- the cage
+# Stations at each end of the cage front (on the bore and the outer surface) left out of the
+# K fit along the front (GrowthOptions.smooth_exclude_ends): the M-integral's domain is cut by
+# the free surface there (measured on the 1.0 mm quick mesh, 45 deg crack: 18x the interior
+# K_I at the end station, 1.4x at the next, the third within 2 %).
+CAGE_SMOOTH_EXCLUDE_ENDS = 2
+# Constant-size zone around the growing cage front: GROWTH_FRONT_ZONE_FACTOR front sizes
+# (MeshOptions.front_zone_radius_mm, unless the case or --front-zone sets it), capped by the
+# mesher's default min(20 h, a/4). The M-integral tube ends at 6 h (interaction.DEFAULT_TUBE),
+# inside the zone; the default 20 h zone serves the displacement extrapolation's [2h, 20h]
+# window and holds most of the nodes (paper resolution: 182k nodes with it). Measured on the
+# 1.0 mm mesh, h = 0.03 mm, 1.88 mm crack: mean K_I 0.3311 (20 h zone, 102k nodes), 0.3284
+# (12 h, 72k), 0.3286 (10 h, 57k), 0.3252 MPa sqrt m (8 h, 45k) (docs/performance.md).
+GROWTH_FRONT_ZONE_FACTOR = 10.0
 CAGE_FORCE_N = 50.0  # N, the static chain's default roller push (study.StaticLoad, ASSUMED there)
 
 
@@ -161,6 +178,47 @@ def register_cage(sub) -> None:
         metavar="MM",
         help="stop when the ligament ahead of the front is below this (default 7 front sizes)",
     )
+    ch = c.add_argument_group("loads from the bearing chain (default: the static pocket load case)")
+    ch.add_argument(
+        "--dataset",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="simulation dataset (cases/<id>/dataset.nc of a dynamic study): the pocket and guide"
+        " forces at the instant of the extreme root stress",
+    )
+    ch.add_argument(
+        "--stress-cycle",
+        choices=("rainflow", "zero_to_max"),
+        default="rainflow",
+        help="with --dataset: the rainflow classes of the opening stress (default) or one"
+        " cycle 0 -> sigma_ref",
+    )
+    ch.add_argument(
+        "--statistic",
+        default="max",
+        help="with --dataset: which root stress picks the instant (study.statistic; default max)",
+    )
+    ch.add_argument(
+        "--measure",
+        choices=("von_mises", "max_principal", "opening"),
+        default="von_mises",
+        help="with --dataset: the root-stress measure (study.sigma_measure; default von_mises)",
+    )
+    c.add_argument(
+        "--front-zone",
+        type=float,
+        default=None,
+        metavar="MM",
+        help="radius of the constant-size zone around the front (default"
+        f" {GROWTH_FRONT_ZONE_FACTOR:g} front sizes, at most the mesher's min(20 h, a/4))",
+    )
+    c.add_argument(
+        "--straight",
+        action="store_true",
+        help="keep the crack straight (remesh the planar crack at the grown depth) instead of"
+        " following the kinked path",
+    )
     c.add_argument("--workdir", type=Path, default=None, help="folder of the per-step files")
     c.add_argument(
         "--render", action="store_true", help="render the front polylines (PyVista, off-screen)"
@@ -169,59 +227,169 @@ def register_cage(sub) -> None:
     c.set_defaults(func=_run_cage)
 
 
-def cage_growth_problem(cfg, pocket_force_n: float, cache_dir=None):
+def cage_crack_measures(cfg, crack_index: int = 0):
+    """(size(front), ligament(front)) in m for a (possibly kinked) sharp cage crack.
+
+    size: distance of the front's mean point from the corner line (the crack mouth),
+    = the depth for a straight crack. ligament: the remaining beam thickness ahead
+    of the deepest station along the beam's through-thickness direction (the cage
+    axis for a side beam, the circumferential direction for a cross beam), divided
+    by cos(angle) so that a straight crack gets ``crack_ligament - depth``.
+    """
+    import numpy as np
+
+    from workbench.mesh.cage import crack_frame
+
+    crack = cfg.cracks[crack_index]
+    fr = crack_frame(cfg.cage, crack)
+    origin, radial = fr.origin * 1e-3, fr.radial
+    through = fr.axial_out if crack.location == "side_beam" else fr.circ_away
+    t = crack.beam_thickness_mm(cfg.cage) * 1e-3
+    cos_a = max(math.cos(math.radians(crack.angle_deg)), 1e-6)
+
+    def size(front):
+        x = np.asarray(front).mean(axis=0) - origin
+        return float(np.linalg.norm(x - (x @ radial) * radial))
+
+    def ligament(front):
+        return float((t - np.max((np.asarray(front) - origin) @ through)) / cos_a)
+
+    return size, ligament
+
+
+def growth_mesh_config(cfg, front_zone_mm: float | None = None):
+    """``cfg`` with the growth's constant-size front zone: ``front_zone_mm`` if given, else the
+    case's ``mesh.front_zone_radius_mm`` if set, else min(``GROWTH_FRONT_ZONE_FACTOR`` h, the
+    mesher's default ``front_zone_radius``)."""
+    import dataclasses
+
+    from workbench.mesh.cage import front_zone_radius
+
+    if front_zone_mm is None:
+        if cfg.mesh.front_zone_radius_mm is not None:
+            return cfg
+        h = cfg.mesh.crack_front_size_mm
+        front_zone_mm = min(
+            GROWTH_FRONT_ZONE_FACTOR * h, front_zone_radius(cfg.mesh, cfg.cracks[0].depth_mm)
+        )
+    if not (math.isfinite(front_zone_mm) and front_zone_mm >= 0):
+        raise ConfigError("--front-zone", front_zone_mm, "must be a length >= 0 mm")
+    mesh = dataclasses.replace(cfg.mesh, front_zone_radius_mm=float(front_zone_mm))
+    return dataclasses.replace(cfg, mesh=mesh).validate()
+
+
+def growth_loading(cfg, args):
+    """The ``cage_loads.GrowthLoading`` of ``grow cage``: the bearing chain's loads when
+    ``--dataset`` is given (its reduction options define the interface patches; its cage must
+    be the case's), else the static pocket load case."""
+    import hashlib
+
+    from workbench.fracture.cage_loads import chain_growth_loading, static_growth_loading
+
+    if args.dataset is None:
+        return static_growth_loading(cfg, args.pocket_force)
+    from workbench.dynamics.results import SimulationResult
+    from workbench.errors import CacheError
+    from workbench.mesh.cache import build_cage_mesh
+
+    path = Path(args.dataset)
+    if not path.is_file():
+        raise ConfigError("--dataset", str(path), "must be a simulation dataset file (dataset.nc)")
+    try:
+        sim = SimulationResult.load(path)
+    except (CacheError, OSError, ValueError) as err:
+        raise ConfigError(
+            "--dataset", str(path), f"must be a readable simulation ({err})"
+        ) from None
+    cfg = chain_config(cfg, sim, str(path))
+    mesh0, _ = build_cage_mesh(cfg, args.cache_dir)
+    loading = chain_growth_loading(
+        cfg,
+        sim,
+        mesh0,
+        measure=args.measure,
+        stress_cycle=args.stress_cycle,
+        statistic=args.statistic,
+    )
+    digest = hashlib.sha256(path.read_bytes()).hexdigest()[:10]
+    loading.meta.update({"dataset": str(path), "key": digest})
+    return loading
+
+
+def chain_config(cfg, sim, where: str):
+    """``cfg`` with the reduction options of the simulation ``sim`` (they define its interface
+    patches); ``ConfigError`` if ``sim`` was run for another cage geometry."""
+    import dataclasses
+
+    from workbench.config.core import asdict_clean
+
+    raw = sim.dataset.attrs.get("config_json")
+    if not raw:
+        return cfg
+    d = json.loads(raw)
+    if "cage" in d and d["cage"] != asdict_clean(cfg.cage):
+        raise ConfigError(
+            "--dataset", where, "was simulated for another cage geometry than the case's"
+        )
+    red = d.get("reduction") or {}
+    known = {f.name for f in dataclasses.fields(cfg.reduction)}
+    changes = {k: v for k, v in red.items() if k in known}
+    return dataclasses.replace(cfg, reduction=dataclasses.replace(cfg.reduction, **changes))
+
+
+def cage_growth_problem(
+    cfg,
+    pocket_force_n: float,
+    cache_dir=None,
+    follow_kink: bool = True,
+    solver=None,
+    load_tag: str = "custom",
+):
     """A ``growth.GrowthProblem`` of the sharp cage crack of ``cfg`` under the static pocket load case.
 
-    The cage mesher builds a straight through crack of a given depth: the
-    mesher of this problem remeshes the cage at depth d0 + the mean advance
-    of the planned front along the initial e1 (the front is regularised to
-    the mesher's crack family: the kink and the front's shape are not
-    followed). Load: ``fe.load_cases.pocket_load_case`` with ``pocket_force_n``
-    (one cycle 0 -> F, R = 0); the bearing-chain loads are not used yet.
+    follow_kink=True (default): the mesher builds the crack surface from the whole
+    front history, the initial straight front and every grown front advanced along
+    its kinked direction (``mesh_cage(..., crack_paths=...)``, ruled strips between
+    successive fronts, refined at the last one): the path follows the kinks.
+    follow_kink=False: the mesher remeshes the straight crack family at the depth
+    ``size(front)`` (the kink is reported, not followed).
+    Load: ``fe.load_cases.pocket_load_case`` with ``pocket_force_n`` (one cycle
+    0 -> F, R = 0), or ``solver(mesh) -> [u, ...]`` if given (e.g. the bearing chain's,
+    ``cage_loads.chain_growth_loading``; ``load_tag`` then joins the problem's name).
+    size / ligament: ``cage_crack_measures``.
     """
     import dataclasses
 
-    import numpy as np
-
-    from workbench.fe.load_cases import pocket_load_case
-    from workbench.fe.model import FEModel
-    from workbench.fracture.checks import crack_ligament
+    from workbench.fracture.cage_loads import static_growth_loading
     from workbench.fracture.growth import GrowthProblem
     from workbench.mesh.cache import build_cage_mesh
 
-    crack = cfg.cracks[0]
     mesh0, _ = build_cage_mesh(cfg, cache_dir)
     cf0 = mesh0.crack_fronts[0]
-    e1 = cf0.e1.mean(axis=0)
-    e1 /= np.linalg.norm(e1)
-    x0 = cf0.points.mean(axis=0)
-    d0 = crack.depth_mm * 1e-3
-    lig = crack_ligament(cfg)
-
-    def size(front):
-        return d0 + float(np.mean((front - x0) @ e1))
+    size, ligament = cage_crack_measures(cfg)
 
     def mesher(fronts):
         if len(fronts) == 1:
             return mesh0
-        depth_mm = size(fronts[-1]) * 1e3
-        c = cfg.with_crack(depth_mm=depth_mm)
+        if follow_kink:
+            return build_cage_mesh(cfg, cache_dir, crack_paths={0: list(fronts)})[0]
+        c = cfg.with_crack(depth_mm=size(fronts[-1]) * 1e3)
         return build_cage_mesh(dataclasses.replace(c).validate(), cache_dir)[0]
 
-    def solver(mesh):
-        fe = FEModel(mesh, cfg.cage_material)
-        u, _ = pocket_load_case(mesh, fe, crack, pocket_force_n, cfg.cage.n_pockets)
-        return [u]
-
+    tag = "path" if follow_kink else "straight"
+    if solver is None:
+        solver = static_growth_loading(cfg, pocket_force_n).solver
+    else:
+        tag += f"_{load_tag}"
     return GrowthProblem(
         cf0.points.copy(),
         mesher,
         solver,
         crack_size=size,
-        ligament=lambda f: lig - size(f),
+        ligament=ligament,
         E=cfg.cage_material.E,
         nu=cfg.cage_material.nu,
-        name=f"cage_{mesh0.meta.get('hash', 'nohash')}_F{pocket_force_n:g}",
+        name=f"cage_{mesh0.meta.get('hash', 'nohash')}_F{pocket_force_n:g}_{tag}",
     )
 
 
@@ -263,10 +431,19 @@ def _run_cage(args) -> int:
             raise ConfigError(name, v, "must be positive")
     if args.steps < 1:
         raise ConfigError("--steps", args.steps, "must be >= 1")
+    cfg = growth_mesh_config(cfg, args.front_zone)
     mat = get_material(cfg.fracture.material)
     h = cfg.mesh.crack_front_size_mm
     min_lig = (args.min_ligament if args.min_ligament is not None else 7 * h) * 1e-3
-    problem = cage_growth_problem(cfg, args.pocket_force, args.cache_dir)
+    loading = growth_loading(cfg, args)
+    problem = cage_growth_problem(
+        cfg,
+        args.pocket_force,
+        args.cache_dir,
+        follow_kink=not args.straight,
+        solver=loading.solver if loading.source == "dynamic" else None,
+        load_tag=f"{loading.source}_{loading.meta.get('key', '')}",
+    )
     opts = GrowthOptions(
         da_max=args.da * 1e-3,
         C=mat.paris.C_si,
@@ -274,11 +451,16 @@ def _run_cage(args) -> int:
         K_C=mat.K_C,
         steps=args.steps,
         min_ligament=min_lig,
+        smooth_exclude_ends=CAGE_SMOOTH_EXCLUDE_ENDS,
+        load=loading.block,
     )
     wd = _workdir(args, problem.name + f"_da{args.da:g}_n{args.steps}")
     res = grow(problem, opts, workdir=wd)
     d = res.as_dict()
-    sigma_ref = slot_root_stress(cfg, args.pocket_force, args.cache_dir)
+    if loading.source == "dynamic":  # the chain's sigma_max at the paper's 0.1 mm slot root
+        sigma_ref = loading.meta["sigma_ref_mpa"] * 1e6
+    else:
+        sigma_ref = slot_root_stress(cfg, args.pocket_force, args.cache_dir)
     a = np.array(d["a_mm"]) * 1e-3
     K = np.array(d["K_I_max"]) * 1e6
     from workbench.fracture.checks import crack_ligament
@@ -292,15 +474,24 @@ def _run_cage(args) -> int:
     d.update(
         {
             "path_file": str(wd / "path.npz"),
-            "loads": (
-                f"static pocket load case: {args.pocket_force:g} N roller push on the cracked pocket's"
-                " wall, opposite pocket held, one cycle 0 -> F (the bearing-chain loads come later)"
+            "load_source": loading.source,
+            "loads": loading.description,
+            "load_meta": loading.meta,
+            "front_model": (
+                "kinked path: the crack surface is rebuilt from every front, each advanced along"
+                " its MTS-kinked direction (ruled strips between successive fronts)"
+                if not args.straight
+                else "straight through crack remeshed at the grown depth; kink angles are"
+                " reported, not followed"
             ),
-            "front_model": "straight through crack remeshed at the grown depth (the cage mesher's"
-            " crack family); kink angles are reported, not followed",
             "note": note,
             "sigma_ref_mpa": sigma_ref / 1e6,
-            "sigma_ref": "max principal stress at the root of the 0.1 mm slot of the initial depth",
+            "sigma_ref": (
+                f"the chain's sigma_ref ({loading.meta.get('statistic')} of the"
+                f" {loading.meta.get('measure')} root stress of its case)"
+                if loading.source == "dynamic"
+                else "max principal stress at the root of the 0.1 mm slot of the initial depth"
+            ),
             "Y_fe": Y_fe,
             "Y_tada_tension": [float(strip(x)) for x in a],
             "Y_tada_bending": [float(edge_crack_strip_bending(x / W)) for x in a],
@@ -311,7 +502,13 @@ def _run_cage(args) -> int:
         }
     )
     if args.render:
-        d["image"] = str(render_fronts(res, wd / "fronts.png"))
+        from workbench.mesh.cage import crack_frame, wall_range_along_corner
+
+        fr = crack_frame(cfg.cage, cfg.cracks[0])
+        mid = 0.5 * sum(wall_range_along_corner(cfg.cage, fr))
+        d["image"] = str(
+            render_fronts(res, wd / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3)
+        )
     d["plots"] = [str(p) for p in plot_cage_growth(d, wd)]
     from workbench.config.core import atomic_write_text
 
@@ -333,11 +530,13 @@ def _run_cage(args) -> int:
     return 0
 
 
-def render_fronts(res, path: Path) -> Path:
-    """The front polylines of every step, rendered off-screen with PyVista (``pv.Plotter(off_screen=True)``).
+def render_fronts(res, path: Path, mouth=None) -> Path:
+    """The crack path, rendered off-screen with PyVista (``pv.Plotter(off_screen=True)``).
 
-    Seen along the crack normal e2 (the crack plane faces the camera), e1 up;
-    blue = the initial front, red = the last.
+    Left: the front polylines of every step seen along the initial crack normal e2
+    (the crack plane faces the camera), e1 up. Right: the path seen along the front
+    (the initial tangent e3): each front is nearly a point there, so the kinks show;
+    ``mouth`` (3,) m, if given, starts the path. Blue = the initial front, red = the last.
     """
     import numpy as np
     import pyvista as pv
@@ -345,18 +544,29 @@ def render_fronts(res, path: Path) -> Path:
     fronts = [s.front * 1e3 for s in res.steps]
     e1 = res.steps[0].e1.mean(axis=0)
     e2 = res.steps[0].e2.mean(axis=0)
-    pl = pv.Plotter(off_screen=True, window_size=(900, 700))
+    e3 = np.cross(e1, e2)
+    pl = pv.Plotter(off_screen=True, window_size=(1400, 650), shape=(1, 2))
     n = len(fronts)
-    for k, pts in enumerate(fronts):
-        c = k / max(n - 1, 1)
-        pl.add_mesh(pv.lines_from_points(pts), color=(c, 0.2, 1 - c), line_width=5)
-    pl.add_text("crack fronts per step (mm), seen along the crack normal", font_size=10)
-    pl.show_bounds(xtitle="x (mm)", ytitle="y (mm)", ztitle="z (mm)", font_size=8)
     centre = np.concatenate(fronts).mean(axis=0)
-    pl.camera.focal_point = centre
-    pl.camera.position = centre + 10.0 * e2 / np.linalg.norm(e2)
-    pl.camera.up = e1 / np.linalg.norm(e1)
-    pl.reset_camera()
+    mids = [f[len(f) // 2] for f in fronts]
+    if mouth is not None:
+        mids = [np.asarray(mouth) * 1e3, *mids]
+    for view, (normal, title) in enumerate(
+        ((e2, "fronts seen along the crack normal (mm)"), (e3, "path seen along the front (mm)"))
+    ):
+        pl.subplot(0, view)
+        for k, pts in enumerate(fronts):
+            c = k / max(n - 1, 1)
+            pl.add_mesh(pv.lines_from_points(pts), color=(c, 0.2, 1 - c), line_width=5)
+        if view == 1 and len(mids) > 1:
+            pl.add_mesh(pv.lines_from_points(np.array(mids)), color="black", line_width=2)
+        pl.add_text(title, font_size=10)
+        pl.show_bounds(xtitle="x (mm)", ytitle="y (mm)", ztitle="z (mm)", font_size=8)
+        pl.camera.focal_point = centre
+        pl.camera.position = centre + 10.0 * normal / np.linalg.norm(normal)
+        pl.camera.up = e1 / np.linalg.norm(e1) if view == 0 else e2 / np.linalg.norm(e2)
+        pl.enable_parallel_projection()
+        pl.reset_camera()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     pl.screenshot(str(path))
@@ -388,7 +598,7 @@ def plot_cage_growth(d: dict, folder: Path) -> list[Path]:
     fig.savefig(p1, dpi=120)
     plt.close(fig)
     fig, ax = plt.subplots(figsize=(6, 4))
-    ax.plot(d["cycles"], a, "o-", label="FE growth (static pocket load case)")
+    ax.plot(d["cycles"], a, "o-", label=f"FE growth ({d.get('load_source', 'static')} loads)")
     ax.set_xlabel("cycles N")
     ax.set_ylabel("crack depth a (mm)")
     ax.set_title(f"paper-form life {d['life_paper_form_cycles']:.3g} cycles", fontsize=9)
