@@ -9,7 +9,7 @@ for). Fields and K taken at a sample then do not belong to the statistic they ar
 to represent.
 
 ``revolution_peak_states`` re-integrates from the output sample before each peak to the
-peak's step time (``integrate`` with BDF, a tighter tolerance, a short window) and returns
+peak's step time (``integrate`` with the run's method, a tighter tolerance, a short window) and returns
 the state there; ``peak_arrays`` turns those states into what the post stage needs, with
 the static correction of the modes not integrated: the root-stress tensors of every root
 element (``reduced.root_stress(q, f, Omega)``) and the elastic displacement at the recovery
@@ -94,10 +94,14 @@ def revolution_peak_steps(steps, settle_s: float | None = None) -> np.ndarray:
     return np.asarray(out, dtype=np.int64)
 
 
-def state_at(model, t_samples: np.ndarray, Y: np.ndarray, t: float, atol) -> np.ndarray:
+def state_at(
+    model, t_samples: np.ndarray, Y: np.ndarray, t: float, atol, method: str = "cvode"
+) -> np.ndarray:
     """The state at time ``t``: re-integrated from the last output sample at or before ``t``
-    (BDF, rtol ``PEAK_RTOL``); the sample itself when ``t`` is one."""
+    (``method``, rtol ``PEAK_RTOL`` and the run's atol scaled by the same factor; when that
+    fails, once more at the run's default rtol 1e-5); the sample itself when ``t`` is one."""
     from workbench.dynamics.integrate import integrate
+    from workbench.errors import SolverError
 
     t_samples = np.asarray(t_samples, dtype=float)
     i = int(np.searchsorted(t_samples, t, side="right")) - 1
@@ -106,20 +110,29 @@ def state_at(model, t_samples: np.ndarray, Y: np.ndarray, t: float, atol) -> np.
     t0 = float(t_samples[i])
     if t - t0 <= 1e-15 * max(1.0, abs(t)):
         return np.array(Y[i], dtype=float)
-    res = integrate(
-        model,
-        np.array(Y[i], dtype=float),
-        (t0, float(t)),
-        t_eval=np.array([float(t)]),
-        method="bdf",
-        rtol=PEAK_RTOL,
-        atol=np.asarray(atol, dtype=float) * (PEAK_RTOL / 1e-5),
-        progress=False,
-    )
-    return np.array(res.y[-1], dtype=float)
+    atol = np.asarray(atol, dtype=float)
+    for rtol in (PEAK_RTOL, 1e-5):
+        try:
+            res = integrate(
+                model,
+                np.array(Y[i], dtype=float),
+                (t0, float(t)),
+                t_eval=np.array([float(t)]),
+                method=method,
+                rtol=rtol,
+                atol=atol * (rtol / 1e-5),
+                progress=False,
+            )
+            return np.array(res.y[-1], dtype=float)
+        except SolverError:
+            if rtol == 1e-5:
+                raise
+    raise AssertionError("unreachable")  # pragma: no cover
 
 
-def peak_arrays(model, reduced, res, recorder, atol) -> dict[str, np.ndarray] | None:
+def peak_arrays(
+    model, reduced, res, recorder, atol, method: str = "cvode"
+) -> dict[str, np.ndarray] | None:
     """The dataset arrays of the revolution peaks of one flexible run (see the module
     docstring), or None when the run has no complete revolution after its settle time.
 
@@ -143,7 +156,7 @@ def peak_arrays(model, reduced, res, recorder, atol) -> dict[str, np.ndarray] | 
     t_model = t_rec - recorder.t_offset
     out = {k: [] for k in ("q", "f", "w", "sig", "u", "vm")}
     for t in t_model:
-        y = state_at(model, res.t, res.y, float(t), atol)
+        y = state_at(model, res.t, res.y, float(t), atol, method)
         q = y[lay.pos("modal")]
         f = np.asarray(model.interface_forces(float(t), y), dtype=float)
         w = float(y[lay.vel("cage")][2])

@@ -261,7 +261,7 @@ def simulate(
         attrs["modes_cutoff_hz"] = float(max_hz) if max_hz is not None else 0.0
     ds = simulation_dataset(model, res, recorder, attrs)
     if flexible:
-        ds = _with_peaks(ds, model, reduced, res, recorder, common["atol"])
+        ds = _with_peaks(ds, model, reduced, res, recorder, common["atol"], method)
     ds.attrs["total_wall_s"] = time.perf_counter() - wall
     cage = model.cage if flexible else None
     if kept is not None:
@@ -274,7 +274,7 @@ def simulate(
     return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage)
 
 
-def _with_peaks(ds, model, reduced, res, recorder, atol):
+def _with_peaks(ds, model, reduced, res, recorder, atol, method):
     """``ds`` with the exact state at each revolution's root-stress peak (``dynamics.peaks``)."""
     import xarray as xr
 
@@ -282,7 +282,7 @@ def _with_peaks(ds, model, reduced, res, recorder, atol):
     from workbench.dynamics.results import VARIABLES
 
     t0 = time.perf_counter()
-    arrays = peak_arrays(model, reduced, res, recorder, atol)
+    arrays = peak_arrays(model, reduced, res, recorder, atol, method)
     if arrays is None:
         return ds
     data = {}
