@@ -47,6 +47,7 @@ STATISTIC_MAX = "max"  # σ_ref = the largest root stress over the output sample
 STATISTICS = (STATISTIC_MAX, *STATISTICS_OF_STEPS)
 MODAL_Q = "modal_q"  # the dataset variable of the cage modal coordinates (time, mode)
 ROOT_STRESS = "root_stress"  # (time, root_element, component) Pa, Voigt
+INTERFACE_FORCE = "interface_force"  # (time, interface, xyz) N, cage frame
 
 
 def root_element_ids(mesh, crack_index: int = 0) -> np.ndarray:
@@ -126,6 +127,12 @@ def dynamic_crack_loading(
     the output sample at (or nearest to) the instant of σ_ref. ``stress_cycle =
     "rainflow"``: the cycles of the signed opening stress of the per-step record after its
     settle time (``post.cycles.spectrum_of_steps``).
+
+    The interface forces (``dataset["interface_force"]``, cage frame) and the cage speed at
+    the instant of σ_ref fill ``interface_loads_n["t_max"]``, ``interface_names`` and
+    ``cage_speed_rad_s["t_max"]`` when the dataset has them (the loads of the growth loop,
+    which remeshes). ``reduced=None`` skips the displacement recovery
+    (``displacement_m`` then empty).
     """
     if stress_cycle not in STRESS_CYCLES:
         raise ConfigError("study.stress_cycle", stress_cycle, f"one of {list(STRESS_CYCLES)}")
@@ -150,6 +157,8 @@ def dynamic_crack_loading(
     cycles = None
     if stress_cycle == "rainflow":
         cycles = spectrum_of_steps(steps, "opening", steps.settle_s)
+    ids = _root_element_ids(ds, reduced)
+    k_peak = None
     if statistic == STATISTIC_MAX:
         i_ref = int(np.nanargmax(sigma))
         sigma_ref, stat, time_s, sigma_pa = float(sigma[i_ref]), None, t, sigma
@@ -158,10 +167,38 @@ def dynamic_crack_loading(
         sl = steps_crack_loading(steps, measure, statistic)
         i_ref = _nearest_sample(t, sl.instants_s["t_max"])
         sigma_ref, stat, time_s, sigma_pa = sl.sigma_ref_pa, sl.statistic, sl.time_s, sl.sigma_pa
-        source = sl.source + f"; fields at the output sample t = {t[i_ref]:.6g} s"
-    q_ref = np.asarray(ds[MODAL_Q].values[i_ref], dtype=float)
-    u = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes))).reshape(-1)
-    peak = int(np.nanargmax(stress_measure(tensors[i_ref], measure, normal)))
+        k_peak = _peak_of(ds, sl.instants_s["t_max"])
+        if k_peak is None:
+            source = sl.source + f"; fields at the output sample t = {t[i_ref]:.6g} s"
+        else:
+            source = sl.source + (
+                f"; fields at that revolution's peak t = {float(ds['peak_time'][k_peak]):.6g} s "
+                "(state re-integrated from the sample before it, static correction included)"
+            )
+    displacement = {}
+    iface, iface_names = {}, ()
+    if INTERFACE_FORCE in ds:
+        if "interface" in ds[INTERFACE_FORCE].coords:
+            iface_names = tuple(str(x) for x in ds[INTERFACE_FORCE].coords["interface"].values)
+        elif reduced is not None:
+            iface_names = tuple(reduced.interface_names)
+    if k_peak is None:
+        instant = float(t[i_ref])
+        root_now = tensors[i_ref]
+        if reduced is not None:
+            q_ref = np.asarray(ds[MODAL_Q].values[i_ref], dtype=float)
+            u = np.asarray(reduced.recover_displacement(q_ref, np.arange(mesh.n_nodes)))
+            displacement = {"t_max": u.reshape(-1)}
+        if INTERFACE_FORCE in ds:
+            iface = {"t_max": np.asarray(ds[INTERFACE_FORCE].values[i_ref], dtype=float)}
+        speed = {"t_max": float(ds["cage_speed"].values[i_ref])} if "cage_speed" in ds else {}
+    else:
+        instant, root_now, u, u_modal = _fields_at_peak(ds, reduced, mesh, ids, k_peak)
+        if u is not None:
+            displacement = {"t_max": u, "t_max_modal": u_modal}
+        iface = {"t_max": np.asarray(ds["peak_interface_force"].values[k_peak], dtype=float)}
+        speed = {"t_max": float(ds["peak_cage_speed"].values[k_peak])}
+    peak = int(np.nanargmax(stress_measure(root_now, measure, normal)))
     return CrackLoading(
         time_s=np.asarray(time_s, dtype=float),
         sigma_pa=np.asarray(sigma_pa, dtype=float),
@@ -171,12 +208,49 @@ def dynamic_crack_loading(
         statistic=stat,
         cycles=cycles,
         settle_s=0.0 if steps is None else float(steps.settle_s),
-        instants_s={"t_max": float(t[i_ref])},
-        root_tensors_pa={"t_max": tensors[i_ref]},
-        displacement_m={"t_max": u},
-        root_element_ids=_root_element_ids(ds, reduced),
+        instants_s={"t_max": instant},
+        root_tensors_pa={"t_max": root_now},
+        displacement_m=displacement,
+        interface_loads_n=iface,
+        interface_names=iface_names,
+        cage_speed_rad_s=speed,
+        root_element_ids=ids,
         peak_element_voigt_pa=tensors[:, peak],
     )
+
+
+PEAK_TIME = "peak_time"  # dynamics.peaks: the exact state at each revolution's peak
+
+
+def _peak_of(ds, t_max: float) -> int | None:
+    """The revolution peak of the dataset at ``t_max`` (the same step), else None."""
+    if PEAK_TIME not in ds:
+        return None
+    tp = np.asarray(ds[PEAK_TIME].values, dtype=float)
+    k = int(np.argmin(np.abs(tp - t_max)))
+    return k if abs(tp[k] - t_max) <= 1e-12 * max(1.0, abs(t_max)) else None
+
+
+def _fields_at_peak(ds, reduced, mesh, ids: np.ndarray, k: int):
+    """(instant, root tensors of ``ids``, displacement for K, modal displacement) at peak k.
+
+    The root tensors and the displacement at the recovery nodes (crack faces, front, root)
+    are the dynamics stage's, with the static correction of the modes it did not
+    integrate; elsewhere the displacement is the modes' (Phi q), which is also the field
+    of the nephograms (``t_max_modal``: continuous over the whole mesh)."""
+    all_ids = np.asarray(ds["root_element_all"].values, dtype=np.int64)
+    pos = {int(e): i for i, e in enumerate(all_ids)}
+    root = np.asarray(ds["peak_root_stress"].values[k], dtype=float)[[pos[int(e)] for e in ids]]
+    instant = float(ds[PEAK_TIME].values[k])
+    if reduced is None:
+        return instant, root, None, None
+    q = np.asarray(ds["peak_modal_q"].values[k], dtype=float)
+    u_modal = np.asarray(reduced.recover_displacement(q, np.arange(mesh.n_nodes)), dtype=float)
+    u_modal = u_modal.reshape(-1, 3)
+    u = u_modal.copy()
+    rec_nodes = np.asarray(ds["recovery_node"].values, dtype=np.int64)
+    u[rec_nodes] = np.asarray(ds["peak_recovery_displacement"].values[k], dtype=float)
+    return instant, root, u.reshape(-1), u_modal.reshape(-1)
 
 
 def _root_element_ids(ds, reduced) -> np.ndarray:
@@ -185,6 +259,8 @@ def _root_element_ids(ds, reduced) -> np.ndarray:
     all the reduced model's root elements."""
     if "root_element" in ds[ROOT_STRESS].coords:
         return np.asarray(ds[ROOT_STRESS].coords["root_element"].values, dtype=np.int64)
+    if reduced is None:
+        return None
     return np.asarray(reduced.root_element_ids, dtype=np.int64)
 
 
