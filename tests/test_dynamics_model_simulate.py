@@ -73,3 +73,23 @@ def test_zero_speed_is_a_valid_static_run():
     assert np.all(np.isfinite(ds["cage_speed"].values))
     assert abs(float(ds["cage_speed"].values[-1])) < 1.0
     assert 700 < float(ds["inner_contact_force"].values[-1].max()) < 1000
+
+
+def test_full_basis_expands_every_mode_variable_together():
+    # modal_q and peak_modal_q both go from the integrated modes to the reduced cage's;
+    # expanded one at a time the second clashed with the first's new 'mode' length
+    import xarray as xr
+
+    from workbench.dynamics.simulate import _to_full_basis
+
+    ds = xr.Dataset(
+        {
+            "modal_q": (("time", "mode"), np.arange(6.0).reshape(2, 3)),
+            "peak_modal_q": (("revolution", "mode"), np.ones((1, 3))),
+        }
+    )
+    out = _to_full_basis(ds, np.array([0, 2, 4]), 5)
+    assert out["modal_q"].shape == (2, 5) and out["peak_modal_q"].shape == (1, 5)
+    assert np.array_equal(out["modal_q"].values[:, [0, 2, 4]], ds["modal_q"].values)
+    assert np.all(out["peak_modal_q"].values[:, [1, 3]] == 0)
+    assert out.attrs["n_modes"] == 5 and out.attrs["n_modes_integrated"] == 3

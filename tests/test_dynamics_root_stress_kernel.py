@@ -59,7 +59,7 @@ def test_spectral_block_norms_are_the_block_operator_norms():
 def test_revolution_maxima_are_exact_across_a_spike_just_before_a_boundary(reduced, settle):
     # 5 revolutions of 40 load states each (a smooth swing, 0.2 % noise, each revolution
     # 15 % weaker), turned from a settle time at a step or between two (then the reference
-    # angle is interpolated, as post.statistics does); 0.008 rad before the ends of
+    # angle is interpolated, as dynamics.peaks.revolution_boundaries does); 0.008 rad before the ends of
     # revolutions 0 and 2 a spike 9x the load, so close to the boundary that a level
     # restarted a little early or late would mix it into the next revolution. Revolutions 1
     # and 3 carry another load pattern (maximum on other elements), below the spikes: every

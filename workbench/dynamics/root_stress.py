@@ -188,7 +188,7 @@ class RootStressRecorder:
     (``off_front_maxima`` counts those steps). Root regions of at most ``n_candidates``
     elements are evaluated whole at every step. The level is max(candidates' maximum at
     this step, largest value recorded so far in this cage revolution), revolutions counted
-    from ``settle_s`` as ``post.statistics.revolution_boundaries`` counts them (before
+    from ``settle_s`` as ``dynamics.peaks.revolution_boundaries`` counts them (before
     ``settle_s``: the running maximum of the run).
 
     What is exact: the recorded von Mises value of a step is the maximum over *all* root

@@ -70,7 +70,7 @@ else:  # pragma: no cover - numba is optional
     ST_LEVEL,  # largest value recorded so far in this revolution (the run before settle_s)
     ST_HAS_REF,  # 1 once the reference angle (the angle at settle_s) is known
     ST_ANGLE_REF,
-    ST_PROGRESS,  # running max of |angle - reference| (post.statistics.revolution_boundaries)
+    ST_PROGRESS,  # running max of |angle - reference| (dynamics.peaks.revolution_boundaries)
     ST_REVOLUTION,  # revolution of the last step (-1 before settle_s)
     ST_NCAND,  # number of candidates
     ST_SPURIOUS,  # groups flagged only by the distance to x_r since its last move
@@ -210,7 +210,7 @@ def super_maxima(s, sb, C, Lam, Cs, Lams):
 def _set_step(st, t_rec, angle):
     """The step's time and angle; the reference angle at settle_s once a step reaches it,
     interpolated between the two steps around settle_s as ``numpy.interp`` does in
-    ``post.statistics.revolution_boundaries``."""
+    ``dynamics.peaks.revolution_boundaries``."""
     settle = st[ST_SETTLE]
     if st[ST_HAS_REF] == 0.0 and t_rec >= settle:
         ref = angle
@@ -229,7 +229,7 @@ def _level_of_step(vm_c, st):
     Before settle_s: the running max of the run. From settle_s: the largest value recorded so
     far in the step's cage revolution, revolution k holding the steps whose progress (running
     max of |angle - angle(settle_s)|) lies in [2 pi k, 2 pi (k + 1)), as
-    ``post.statistics.revolution_boundaries`` counts them. A step within _BOUNDARY_RAD of a
+    ``dynamics.peaks.revolution_boundaries`` counts them. A step within _BOUNDARY_RAD of a
     boundary is checked against the candidates alone (so recorded exactly) and not folded."""
     fold = True
     if st[ST_HAS_REF] != 0.0:

@@ -320,6 +320,9 @@ def _kept_modes(full, sel) -> np.ndarray:
 def _to_full_basis(ds, kept: np.ndarray, n_full: int):
     import xarray as xr
 
+    # every variable on the mode dimension is dropped before any comes back with n_full
+    # modes (one at a time, the second clashed with the first's new mode length)
+    full = {}
     for name, dim in (("modal_q", "time"), ("peak_modal_q", "revolution")):
         if name not in ds:
             continue
@@ -331,8 +334,10 @@ def _to_full_basis(ds, kept: np.ndarray, n_full: int):
             modes_integrated=int(kept.size),
             note="modes not integrated (above the selection) are zero",
         )
-        ds = ds.drop_vars(name)
-        ds[name] = xr.Variable((dim, "mode"), qf, attrs)
+        full[name] = xr.Variable((dim, "mode"), qf, attrs)
+    ds = ds.drop_vars(list(full))
+    for name, var in full.items():
+        ds[name] = var
     ds.attrs["n_modes"] = int(n_full)
     ds.attrs["n_modes_integrated"] = int(kept.size)
     return ds
