@@ -177,3 +177,21 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     record = exact >= np.maximum.accumulate(np.r_[-np.inf, exact[:-1]])
     assert np.allclose(st.von_mises_pa[record], exact[record], rtol=1e-9, atol=0)
     assert rec.off_front_maxima > 0  # the max lay off this front: the bound caught it
+    # every element a candidate (no bound): the series of all three measures is the dense
+    # one at every step (von Mises, max principal in closed form, signed opening)
+    from workbench.dynamics.root_stress import crack_normal_of, max_principal
+    from workbench.fe.stress import voigt_to_tensor
+
+    full = RootStressRecorder(model, red, n_candidates=10**6)
+    assert not full._subset
+    for t, y in states:
+        full(t, y)
+    sf = full.steps()
+    sigs = [dense[i][1] for i in np.flatnonzero(keep_idx)]
+    nrm = crack_normal_of(red)
+    s1_ref = np.array([max_principal(sg).max() for sg in sigs])
+    on = [np.einsum("i,kij,j->k", nrm, voigt_to_tensor(sg), nrm) for sg in sigs]
+    op_ref = np.array([o[np.argmax(np.abs(o))] for o in on])
+    assert np.allclose(sf.von_mises_pa, exact, rtol=1e-9, atol=0)
+    assert np.allclose(sf.max_principal_pa, s1_ref, rtol=1e-9, atol=1e-9 * np.abs(s1_ref).max())
+    assert np.allclose(sf.opening_pa, op_ref, rtol=1e-9, atol=1e-9 * np.abs(op_ref).max())
