@@ -177,7 +177,9 @@ def build_cage_mesh(
         return mesh, True
     check_mesh_size(cfg)  # before gmsh allocates: refuse what the machine cannot hold
     clean_stale_temp_files(path.parent)
-    mesh = mesh_cage(cfg, progress=progress, crack_paths=crack_paths)
+    # crack_paths only when given: a mesher without grown paths keeps its two-argument form
+    extra = {} if crack_paths is None else {"crack_paths": crack_paths}
+    mesh = mesh_cage(cfg, progress=progress, **extra)
     check_mesh_volume(mesh, cfg)
     mesh.meta.update(
         {
