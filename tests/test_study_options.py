@@ -376,3 +376,11 @@ def test_the_stage_keys_carry_the_fingerprint_of_the_code(tmp_path, monkeypatch)
     edited = stage_keys(cfg, s)
     assert edited["dynamics"] != keys["dynamics"] and edited["post"] != keys["post"]
     assert edited["mesh"] == keys["mesh"]  # the mesh has its own mesher key
+
+
+def test_the_nephogram_root_carries_the_loadings_root_stress(cache, tmp_path_factory):
+    # the crack-root elements of the field (nephograms, element max, nodal average) are the
+    # loading's statically corrected tensors, so their largest von Mises value is sigma_ref
+    # (statistic "max" of the von Mises measure); S Phi q alone misses the residual part
+    r = run(tmp_path_factory, one_case_study("dynamic"))
+    assert r.root_element_max_mpa == pytest.approx(r.sigma_max_mpa, rel=1e-9)

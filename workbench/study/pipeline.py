@@ -211,10 +211,18 @@ def crack_loading(ctx: CaseContext, sim) -> tuple[CrackLoading, np.ndarray, str]
             "stress_field",
             lambda: np.asarray(reduced.stress_operator(np.arange(mesh.n_elements)) @ u),
         ).reshape(mesh.n_elements, 6)
+        # the root elements carry the statically corrected tensors of the loading (the modes
+        # alone miss the quasi-static part of the modes not integrated: at a 0.47 mm crack
+        # S Phi q gave 70 MPa at the root where the corrected stress is 112 MPa)
+        ids = loading.root_element_ids
+        root = loading.root_tensors_pa.get("t_max")
+        if ids is not None and root is not None and len(ids) == len(root):
+            field[np.asarray(ids, dtype=np.int64)] = root
         return (
             loading,
             field,
-            "reduced model: stress modes of the whole mesh x q(t_max), i.e. S (Phi q)",
+            "reduced model: stress modes of the whole mesh x q(t_max), i.e. S (Phi q); at the "
+            "crack-root elements the statically corrected root stress",
         )
     force = settings.static.pocket_force_n
     u, field = ctx.timed(
