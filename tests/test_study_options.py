@@ -376,6 +376,14 @@ def test_the_stage_keys_carry_the_fingerprint_of_the_code(tmp_path, monkeypatch)
     edited = stage_keys(cfg, s)
     assert edited["dynamics"] != keys["dynamics"] and edited["post"] != keys["post"]
     assert edited["mesh"] == keys["mesh"]  # the mesh has its own mesher key
+    # the post stage is composed in the study package (pipeline.post_stage): an edit there
+    # must not serve an older post result
+    only_study = lambda *names: "edited" if "study" in names else "same"  # noqa: E731
+    monkeypatch.setattr(pipeline, "code_fingerprint", only_study)
+    a = stage_keys(cfg, s)
+    monkeypatch.setattr(pipeline, "code_fingerprint", lambda *names: "same")
+    b = stage_keys(cfg, s)
+    assert a["post"] != b["post"] and a["dynamics"] == b["dynamics"]
 
 
 def test_the_nephogram_root_carries_the_loadings_root_stress(cache, tmp_path_factory):

@@ -112,7 +112,8 @@ def stage_keys(cfg, settings) -> dict[str, str]:
         code = code_fingerprint("fe")
         dynamics = config_hash("static", mesh, cfg.cage_material, settings.static, code)
     loading = (settings.sigma_measure, settings.stress_cycle, settings.statistic, settings.chain)
-    code = code_fingerprint("post", "fracture", "fe")
+    # the post stage is composed here (post_stage, crack_loading): the study code is keyed too
+    code = code_fingerprint("post", "fracture", "fe", "study")
     post = config_hash("post", dynamics, cfg.fracture, *loading, code)
     return {"mesh": mesh, "reduction": reduction, "dynamics": dynamics, "post": post}
 
