@@ -25,6 +25,7 @@ import numpy as np
 
 from workbench.contracts import RootStressSteps
 from workbench.dynamics.laws._jit import njit
+from workbench.dynamics.root_stress_kernel import element_measures
 from workbench.errors import ConfigError
 from workbench.fe.stress import von_mises
 
@@ -60,27 +61,17 @@ def max_principal(sig: np.ndarray) -> np.ndarray:
 def _measures_kernel(sig, normal, has_normal):
     """(max von Mises, max principal, signed opening at max |opening|) of (k, 6) Voigt rows;
     the same formulas as ``fe.stress.von_mises``, ``max_principal`` and n.sigma.n, in one loop
-    (the numpy versions cost ~100 us of call overhead on 64 elements, per step)."""
+    (the numpy versions cost ~100 us of call overhead on 64 elements, per step); the element's
+    two measures are the compiled kernel's (``root_stress_kernel.element_measures``)."""
     vm_max = -1.0
     s1_max = -np.inf
     op_best = 0.0
     nx, ny, nz = normal[0], normal[1], normal[2]
+    flat = sig.ravel()
     for e in range(sig.shape[0]):
         xx, yy, zz, yz, xz, xy = sig[e, 0], sig[e, 1], sig[e, 2], sig[e, 3], sig[e, 4], sig[e, 5]
-        vm = math.sqrt(
-            0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-            + 3.0 * (yz * yz + xz * xz + xy * xy)
-        )
+        vm, s1 = element_measures(flat, 6 * e, -np.inf)  # no floor: both always computed
         vm_max = max(vm_max, vm)
-        m = (xx + yy + zz) / 3.0
-        a, b, c = xx - m, yy - m, zz - m
-        j2 = 0.5 * (a * a + b * b + c * c) + xy * xy + yz * yz + xz * xz
-        if j2 > 0.0:
-            j3 = a * (b * c - yz * yz) - xy * (xy * c - yz * xz) + xz * (xy * yz - b * xz)
-            arg = min(1.0, max(-1.0, 1.5 * math.sqrt(3.0) * j3 / j2**1.5))
-            s1 = m + 2.0 * math.sqrt(j2 / 3.0) * math.cos(math.acos(arg) / 3.0)
-        else:
-            s1 = m
         s1_max = max(s1_max, s1)
         if has_normal:
             on = (
