@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import types
 
 import numpy as np
@@ -25,6 +26,15 @@ def reduced():
     mesh = synthetic_cage(n_pockets=6)
     opts = ReductionOptions(n_modes=8, n_guide_patches=4)
     return reduce_cage(mesh, FEModel(mesh, n1013().cage_material), opts).select(count=10)
+
+
+@pytest.fixture(scope="module")
+def bearing_cage():
+    """A synthetic cage with one pocket per roller of the N1013 preset (the integrations)."""
+    cfg = n1013()
+    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
+    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
+    return reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
 
 
 def test_max_principal_closed_form_matches_eigvalsh():
@@ -119,16 +129,14 @@ def test_candidates_with_the_bound_keep_the_running_and_revolution_maxima_exact(
     assert np.allclose(full.steps().von_mises_pa, exact, rtol=1e-12)
 
 
-def test_front_evaluation_gives_the_full_running_max_on_a_short_run(monkeypatch):
+def test_front_evaluation_gives_the_full_running_max_on_a_short_run(monkeypatch, bearing_cage):
     # a real integration (synthetic Z-pocket cage, Craig-Bampton, 0.3 ms): the recorder on
     # 4 candidates among a front of the 6 elements coolest at the maximum gives the same running maximum,
     # at the same step, as the evaluation of every element at every step
     from workbench.dynamics.simulate import simulate
 
     cfg = n1013()
-    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
-    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
-    red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
+    red = copy.deepcopy(bearing_cage)  # a test may change its root_front_mask
     made = []
     init = RootStressRecorder.__init__
 
@@ -172,7 +180,7 @@ def test_stress_measures_kernel_matches_numpy():
     assert stress_measures(s, None)[2] == pytest.approx(s1, rel=1e-12)  # no crack normal
 
 
-def test_state_at_a_peak_between_samples_is_recovered_by_reintegration(monkeypatch):
+def test_state_at_a_peak_between_samples_is_recovered_by_reintegration(monkeypatch, bearing_cage):
     """The running maximum at an accepted step between two output samples: the state there,
     re-integrated from the sample before it (dynamics.peaks.state_at), gives back the
     recorded root stress (an independent record of the main integration) to the
@@ -184,9 +192,7 @@ def test_state_at_a_peak_between_samples_is_recovered_by_reintegration(monkeypat
     sim_mod = importlib.import_module("workbench.dynamics.simulate")  # the module, not the function
 
     cfg = n1013()
-    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
-    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
-    red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
+    red = copy.deepcopy(bearing_cage)  # a test may change its root_front_mask
     seen = {}
     dataset_of = sim_mod.simulation_dataset
 
