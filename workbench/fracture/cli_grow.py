@@ -68,8 +68,23 @@ def _workdir(args, name: str) -> Path:
     return (Path(root) if root else Path(".")) / "grow" / name
 
 
+def _growth_options(args, mat, **extra):
+    """``GrowthOptions`` of a ``grow`` command: --da (mm), --steps and the material's Paris
+    law and toughness, plus the command's own fields."""
+    from workbench.fracture.growth import GrowthOptions
+
+    return GrowthOptions(
+        da_max=args.da * 1e-3,
+        C=mat.paris.C_si,
+        m=mat.paris.m,
+        K_C=mat.K_C,
+        steps=args.steps,
+        **extra,
+    )
+
+
 def _run_sent(args) -> int:
-    from workbench.fracture.growth import GrowthOptions, grow, paris_cycles_numeric
+    from workbench.fracture.growth import grow, paris_cycles_numeric
     from workbench.fracture.materials import get_material
     from workbench.fracture.specimens import sent_growth_problem, tada_sent_factor
 
@@ -89,15 +104,7 @@ def _run_sent(args) -> int:
     mat = get_material(args.material)
     W = 20.0  # mm, the SENT of ``workbench specimen sent``
     problem = sent_growth_problem(a0, args.stress, width_mm=W, tip_over_a=args.tip_over_a)
-    opts = GrowthOptions(
-        da_max=args.da * 1e-3,
-        C=mat.paris.C_si,
-        m=mat.paris.m,
-        K_C=mat.K_C,
-        steps=args.steps,
-        kink=args.kink,
-        target_size=a1 * W * 1e-3,
-    )
+    opts = _growth_options(args, mat, kink=args.kink, target_size=a1 * W * 1e-3)
     wd = _workdir(args, problem.name + f"_to{a1:g}_da{args.da:g}_{args.material}_{args.kink}")
     res = grow(problem, opts, workdir=wd)
     d = res.as_dict()
@@ -411,7 +418,7 @@ def slot_root_stress(cfg, pocket_force_n: float, cache_dir=None) -> float:
 def _run_cage(args) -> int:
     import numpy as np
 
-    from workbench.fracture.growth import GrowthOptions, grow
+    from workbench.fracture.growth import grow
     from workbench.fracture.life import (
         EdgeCrackStripY,
         paper_form_life,
@@ -444,12 +451,9 @@ def _run_cage(args) -> int:
         solver=loading.solver if loading.source == "dynamic" else None,
         load_tag=f"{loading.source}_{loading.meta.get('key', '')}",
     )
-    opts = GrowthOptions(
-        da_max=args.da * 1e-3,
-        C=mat.paris.C_si,
-        m=mat.paris.m,
-        K_C=mat.K_C,
-        steps=args.steps,
+    opts = _growth_options(
+        args,
+        mat,
         min_ligament=min_lig,
         smooth_exclude_ends=CAGE_SMOOTH_EXCLUDE_ENDS,
         load=loading.block,
