@@ -33,6 +33,8 @@ from workbench.errors import ConfigError
 TWO_PI = 2.0 * math.pi
 # tolerance of the short re-integration to a peak (the run's rtol is 1e-5 by default)
 PEAK_RTOL = 1e-8
+# the dynamics default rtol, which the run's atol belongs to (DynamicsOptions.rtol)
+RUN_RTOL = 1e-5
 
 
 def cumulative_angle(angle: np.ndarray) -> np.ndarray:
@@ -111,23 +113,24 @@ def state_at(
     if t - t0 <= 1e-15 * max(1.0, abs(t)):
         return np.array(Y[i], dtype=float)
     atol = np.asarray(atol, dtype=float)
-    for rtol in (PEAK_RTOL, 1e-5):
-        try:
-            res = integrate(
-                model,
-                np.array(Y[i], dtype=float),
-                (t0, float(t)),
-                t_eval=np.array([float(t)]),
-                method=method,
-                rtol=rtol,
-                atol=atol * (rtol / 1e-5),
-                progress=False,
-            )
-            return np.array(res.y[-1], dtype=float)
-        except SolverError:
-            if rtol == 1e-5:
-                raise
-    raise AssertionError("unreachable")  # pragma: no cover
+
+    def to_t(rtol: float) -> np.ndarray:
+        res = integrate(
+            model,
+            np.array(Y[i], dtype=float),
+            (t0, float(t)),
+            t_eval=np.array([float(t)]),
+            method=method,
+            rtol=rtol,
+            atol=atol * (rtol / RUN_RTOL),
+            progress=False,
+        )
+        return np.array(res.y[-1], dtype=float)
+
+    try:
+        return to_t(PEAK_RTOL)
+    except SolverError:
+        return to_t(RUN_RTOL)
 
 
 def peak_arrays(
