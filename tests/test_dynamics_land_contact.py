@@ -54,6 +54,10 @@ def test_film_ends_at_the_full_film_limit_of_the_roughness():
     assert 0.985 < m.laws.guide_eps_max < 0.995  # 2.5 um of film on 250 um of clearance
     rough = BearingModel.from_config(_cfg(guide_roughness_cage_um=2.0))
     assert rough.laws.guide_eps_max < m.laws.guide_eps_max
+    land = BearingModel.from_config(_cfg(guide_roughness_land_um=1.0))
+    assert land.laws.guide_eps_max < m.laws.guide_eps_max
+    mixed = BearingModel.from_config(_cfg(guide_film_parameter_min=1.0))  # Lambda = 1
+    assert mixed.laws.guide_eps_max == pytest.approx(1.0 - sigma / C_um, rel=1e-12)
 
 
 def test_land_stiffness_is_palmgren_per_land_scaled_to_brass_on_steel():
