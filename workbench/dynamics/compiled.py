@@ -123,11 +123,22 @@ def pack_parameters(model) -> dict:
     Z = model.n_rollers
     wp = cage.wall_modes.get("plus", np.zeros((Z, 2, 0))) if n else np.zeros((Z, 2, 0))
     wm = cage.wall_modes.get("minus", np.zeros((Z, 2, 0))) if n else np.zeros((Z, 2, 0))
+    wn = np.ascontiguousarray(np.stack([cage.wall_normal[k] for k in ("plus", "minus")]))
+    # ||phi_k . n||_2 over the modes, per pocket and wall (plus, minus): the bound of the
+    # elastic approach in ``pocket_wall_forces``
+    wb = np.stack(
+        [
+            np.linalg.norm(np.einsum("jck,jc->jk", w, wn[i]), axis=1) if w.shape[2] else np.zeros(Z)
+            for i, w in enumerate((wp, wm))
+        ],
+        axis=1,
+    )
     return dict(
         P=P,
         K4=np.ascontiguousarray(model._K4[:, 0]),
         c4=np.ascontiguousarray(model._c4[:, 0]),
-        wn=np.ascontiguousarray(np.stack([cage.wall_normal[k] for k in ("plus", "minus")])),
+        wn=wn,
+        wb=np.ascontiguousarray(wb, dtype=float),
         wt=np.ascontiguousarray(np.stack([cage.wall_tangent[k] for k in ("plus", "minus")])),
         wo=np.ascontiguousarray(np.stack([cage.wall_offset[k] for k in ("plus", "minus")])),
         wp=np.ascontiguousarray(wp, dtype=float),
@@ -187,130 +198,89 @@ def normal(delta, ddelta, K, c, P):
 
 
 @njit
-def rhs_kernel(
-    w_i, y, P, K4, c4, wn, wt, wo, wp, wm, kq, dq, a, Pm, G, cv, ga, gm, Z, n, frozen, dy, fw
-):
+def modal_norm(y, n):
+    """||q||_2 of the modal coordinates y[7 : 7 + n] (the bound of ``pocket_wall_forces``)."""
+    acc = 0.0
+    for k in range(n):
+        acc += y[7 + k] * y[7 + k]
+    return math.sqrt(acc)
+
+
+@njit
+def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt, wo, wp, wm, wb, K4, c4, P):  # fmt: skip
+    """Contact forces of roller j on its pocket's two walls (cage frame, on the roller).
+
+    pbx, pby / vbx, vby: the roller centre's position / velocity in the cage frame; wrel =
+    (w - w_c) h. Returns (f2x, f2y, f3x, f3y, T2, T3): plus wall, minus wall, their traction.
+
+    A wall whose rigid gap exceeds the largest elastic approach its modes can give,
+    |u_n| = |sum_k (phi_k . n) q_k| <= ||phi . n||_2 ||q||_2 (Cauchy-Schwarz; ``wb`` holds
+    ||phi . n||_2 per pocket and wall, ``qn`` = ||q||_2), carries no force: its normal law is
+    exactly 0 for a non-positive approach, so the modal sums are skipped without changing a bit
+    of the result (the factor 1 + 1e-10 covers the round-off of the sum).
+    """
     h = P[H]
-    m_ = 7 + n + 3 * Z
-    for k in range(m_):
-        dy[k] = y[m_ + k]
-    o_r, o_p, o_s = 7 + n, 7 + n + Z, 7 + n + 2 * Z
-    Oix, Oiy, Oox, Ooy = y[0], y[1], y[2], y[3]
-    dOix, dOiy, dOox, dOoy = y[m_], y[m_ + 1], y[m_ + 2], y[m_ + 3]
-    cx, cy, th = y[4], y[5], y[6]
-    dcx, dcy, w_c = y[m_ + 4], y[m_ + 5], y[m_ + 6]
-    ct, st = math.cos(th), math.sin(th)
-    modal = n > 0 and not frozen
-    Fi_x = 0.0
-    Fi_y = 0.0
-    Fo_x = 0.0
-    Fo_y = 0.0
-    Fc_x = 0.0
-    Fc_y = 0.0
-    Mc = 0.0
-    Qq = np.zeros(n)
-    m = P[MR]
-    use_t = P[TRAC] == 1.0
-    use_pf = P[PFRIC] == 1.0
-    for j in range(Z):
-        r, phi = y[o_r + j], y[o_p + j]
-        dr, dphi, w = y[m_ + o_r + j], y[m_ + o_p + j], y[m_ + o_s + j]
-        cphi, sphi = math.cos(phi), math.sin(phi)
-        px, py = r * cphi, r * sphi
-        vx = dr * cphi - r * dphi * sphi
-        vy = dr * sphi + r * dphi * cphi
-        # inner race
-        dix, diy = px - Oix, py - Oiy
-        di = math.sqrt(dix * dix + diy * diy)
-        nix, niy = dix / di, diy / di
-        d0 = P[RI] + h - di
-        dd0 = -((vx - dOix) * nix + (vy - dOiy) * niy)
-        ur0 = (-dOix * niy + dOiy * nix) + w_i * (di - h)
-        uw0 = (-vx * niy + vy * nix) - w * h
-        s0 = ur0 - uw0
-        Q0 = normal(d0, dd0, K4[0], c4[0], P)
-        T0 = friction(s0, 0.5 * (ur0 + uw0), P) * Q0 if use_t else 0.0
-        # outer race
-        dox, doy = px - Oox, py - Ooy
-        do = math.sqrt(dox * dox + doy * doy)
-        nox, noy = dox / do, doy / do
-        d1 = do + h - P[RO]
-        dd1 = (vx - dOox) * nox + (vy - dOoy) * noy
-        ur1 = (-dOox * noy + dOoy * nox) + P[WO] * (do + h)
-        uw1 = (-vx * noy + vy * nox) + w * h
-        s1 = ur1 - uw1
-        Q1 = normal(d1, dd1, K4[1], c4[1], P)
-        T1 = friction(s1, 0.5 * (ur1 + uw1), P) * Q1 if use_t else 0.0
-        # pockets (cage frame)
-        ax, ay = px - cx, py - cy
-        pbx, pby = ct * ax + st * ay, -st * ax + ct * ay
-        bx, by = vx - dcx, vy - dcy
-        vbx = ct * bx + st * by + w_c * pby
-        vby = -st * bx + ct * by - w_c * pbx
-        # wall planes: normal into the pocket (n), radial direction (t), offset (o); 0 plus, 1 minus
-        n2x, n2y, t2x, t2y = wn[0, j, 0], wn[0, j, 1], wt[0, j, 0], wt[0, j, 1]
-        n3x, n3y, t3x, t3y = wn[1, j, 0], wn[1, j, 1], wt[1, j, 0], wt[1, j, 1]
-        unp = unm = dunp = dunm = dutp = dutm = 0.0
+    n2x, n2y, t2x, t2y = wn[0, j, 0], wn[0, j, 1], wt[0, j, 0], wt[0, j, 1]
+    n3x, n3y, t3x, t3y = wn[1, j, 0], wn[1, j, 1], wt[1, j, 0], wt[1, j, 1]
+    use_f = P[TRAC] == 1.0 and P[PFRIC] == 1.0
+    r2 = h - (pbx * n2x + pby * n2y - wo[0, j])
+    r3 = h - (pbx * n3x + pby * n3y - wo[1, j])
+    f2x = f2y = f3x = f3y = T2 = T3 = 0.0
+    if not modal or r2 + wb[j, 0] * qn * (1.0 + 1e-10) > 0.0:
+        unp = dunp = dutp = 0.0
         if modal:
             for k in range(n):
                 qk, dqk = y[7 + k], y[m_ + 7 + k]
                 unp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * qk
-                unm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * qk
                 dunp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * dqk
-                dunm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * dqk
                 dutp += (wp[j, 0, k] * t2x + wp[j, 1, k] * t2y) * dqk
-                dutm += (wm[j, 0, k] * t3x + wm[j, 1, k] * t3y) * dqk
-        Cp = P[CP]
-        d2 = h - (pbx * n2x + pby * n2y - wo[0, j]) + unp
-        d3 = h - (pbx * n3x + pby * n3y - wo[1, j]) + unm
-        wrel = (w - w_c) * h
-        Q2 = normal(d2, -(vbx * n2x + vby * n2y) + dunp, K4[2], c4[2], P)
-        Q3 = normal(d3, -(vbx * n3x + vby * n3y) + dunm, K4[3], c4[3], P)
+        Q2 = normal(r2 + unp, -(vbx * n2x + vby * n2y) + dunp, K4[2], c4[2], P)
         uw2 = (vbx * t2x + vby * t2y) - wrel
-        uw3 = (vbx * t3x + vby * t3y) + wrel
-        s2 = uw2 - dutp
-        s3 = uw3 - dutm
-        T2 = friction(s2, 0.5 * (uw2 + dutp), P) * Q2 if (use_t and use_pf) else 0.0
-        T3 = friction(s3, 0.5 * (uw3 + dutm), P) * Q3 if (use_t and use_pf) else 0.0
-        # forces on the roller
-        Fix = Q0 * nix - T0 * niy
-        Fiy = Q0 * niy + T0 * nix
-        Fox = -Q1 * nox - T1 * noy
-        Foy = -Q1 * noy + T1 * nox
+        T2 = friction(uw2 - dutp, 0.5 * (uw2 + dutp), P) * Q2 if use_f else 0.0
         f2x, f2y = Q2 * n2x - T2 * t2x, Q2 * n2y - T2 * t2y
-        f3x, f3y = Q3 * n3x - T3 * t3x, Q3 * n3y - T3 * t3y
-        fw[j, 0], fw[j, 1] = -f2x, -f2y
-        fw[Z + j, 0], fw[Z + j, 1] = -f3x, -f3y
-        fbx, fby = f2x + f3x, f2y + f3y
-        fpx, fpy = ct * fbx - st * fby, st * fbx + ct * fby
-        Mz = h * (T1 - T0 + T2 - T3)
-        c2x, c2y = pbx - h * n2x, pby - h * n2y
-        c3x, c3y = pbx - h * n3x, pby - h * n3y
-        Mc -= (c2x * f2y - c2y * f2x) + (c3x * f3y - c3y * f3x)
+    if not modal or r3 + wb[j, 1] * qn * (1.0 + 1e-10) > 0.0:
+        unm = dunm = dutm = 0.0
         if modal:
             for k in range(n):
-                Qq[k] -= (
-                    wp[j, 0, k] * f2x + wp[j, 1, k] * f2y + wm[j, 0, k] * f3x + wm[j, 1, k] * f3y
-                )
-        Fx = Fix + Fox + fpx + m * P[GX]
-        Fy = Fiy + Foy + fpy + m * P[GY]
-        Fr = Fx * cphi + Fy * sphi
-        Fphi = -Fx * sphi + Fy * cphi
-        if P[DRAG] == 1.0:
-            V = r * dphi
-            Fphi -= 0.5 * P[CD] * P[RHO] * P[AREA] * V * abs(V)
-            ksp = 0.5 * (math.pi * 2.0 * h * P[LEN]) * 2.0 * h * P[ETAM] * h / Cp
-            Mz -= ksp * (w - w_c)
-        dy[m_ + o_r + j] = Fr / m + r * dphi * dphi
-        dy[m_ + o_p + j] = (Fphi / m - 2.0 * dr * dphi) / r
-        dy[m_ + o_s + j] = Mz / P[JR]
-        Fi_x -= Fix
-        Fi_y -= Fiy
-        Fo_x -= Fox
-        Fo_y -= Foy
-        Fc_x -= fpx
-        Fc_y -= fpy
-    # guide film on the cage (reaction on the inner ring)
+                qk, dqk = y[7 + k], y[m_ + 7 + k]
+                unm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * qk
+                dunm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * dqk
+                dutm += (wm[j, 0, k] * t3x + wm[j, 1, k] * t3y) * dqk
+        Q3 = normal(r3 + unm, -(vbx * n3x + vby * n3y) + dunm, K4[3], c4[3], P)
+        uw3 = (vbx * t3x + vby * t3y) + wrel
+        T3 = friction(uw3 - dutm, 0.5 * (uw3 + dutm), P) * Q3 if use_f else 0.0
+        f3x, f3y = Q3 * n3x - T3 * t3x, Q3 * n3y - T3 * t3y
+    return f2x, f2y, f3x, f3y, T2, T3
+
+
+@njit
+def roller_in_cage(j, y, m_, n, Z, cx, cy, ct, st, dcx, dcy, w_c):
+    """Roller j's centre in the cage frame: (px, py, vx, vy, cphi, sphi, pbx, pby, vbx, vby)
+    with (px, py), (vx, vy) its inertial position and velocity."""
+    o_r, o_p = 7 + n, 7 + n + Z
+    r, phi = y[o_r + j], y[o_p + j]
+    dr, dphi = y[m_ + o_r + j], y[m_ + o_p + j]
+    cphi, sphi = math.cos(phi), math.sin(phi)
+    px, py = r * cphi, r * sphi
+    vx = dr * cphi - r * dphi * sphi
+    vy = dr * sphi + r * dphi * cphi
+    ax, ay = px - cx, py - cy
+    pbx, pby = ct * ax + st * ay, -st * ax + ct * ay
+    bx, by = vx - dcx, vy - dcy
+    vbx = ct * bx + st * by + w_c * pby
+    vby = -st * bx + ct * by - w_c * pbx
+    return px, py, vx, vy, cphi, sphi, pbx, pby, vbx, vby
+
+
+@njit
+def guide_forces(w_i, y, m_, P, ga, fw, Z, modal):
+    """The guide on the cage: (Fgx, Fgy, M): the film and land contact force (inertial frame,
+    with the land friction) and the torque of the cage drag and the land friction; with a
+    flexible cage (``modal``) and bore patches, their forces (cage frame) into fw[2 Z:]."""
+    Oix, Oiy = y[0], y[1]
+    dOix, dOiy = y[m_], y[m_ + 1]
+    cx, cy, th = y[4], y[5], y[6]
+    dcx, dcy, w_c = y[m_ + 4], y[m_ + 5], y[m_ + 6]
     C = P[GC]
     Mdrag = 0.0
     if P[CDRAG] == 1.0 and P[ETA] > 0.0:
@@ -361,11 +331,145 @@ def rhs_kernel(
                 ga,
                 gp,
             )
-        for g in range(ng):
-            for k in range(n):
-                Qq[k] += gm[g, 0, k] * gp[g, 0] + gm[g, 1, k] * gp[g, 1]
     Fgx += fric * ery
     Fgy -= fric * erx
+    return Fgx, Fgy, Mdrag
+
+
+@njit
+def interface_kernel(
+    w_i, y, P, K4, c4, wn, wt, wo, wp, wm, wb, kq, dq, a, Pm, G, cv, ga, gm, Z, n, frozen, fw
+):
+    """The interface forces of ``rhs_kernel`` alone (its ``fw``: the forces on the pocket
+    walls, plus then minus, and on the bore patches, cage frame), the same arithmetic by the
+    same functions: what the per-step root stress needs, without the races, the modal
+    projection and the equations of motion."""
+    m_ = 7 + n + 3 * Z
+    cx, cy, th = y[4], y[5], y[6]
+    dcx, dcy, w_c = y[m_ + 4], y[m_ + 5], y[m_ + 6]
+    ct, st = math.cos(th), math.sin(th)
+    modal = n > 0 and not frozen
+    qn = modal_norm(y, n) if modal else 0.0
+    h = P[H]
+    o_s = 7 + n + 2 * Z
+    for j in range(Z):
+        _, _, _, _, _, _, pbx, pby, vbx, vby = roller_in_cage(
+            j, y, m_, n, Z, cx, cy, ct, st, dcx, dcy, w_c
+        )
+        wrel = (y[m_ + o_s + j] - w_c) * h
+        f2x, f2y, f3x, f3y, _, _ = pocket_wall_forces(
+            j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt, wo, wp, wm, wb, K4, c4, P
+        )
+        fw[j, 0], fw[j, 1] = -f2x, -f2y
+        fw[Z + j, 0], fw[Z + j, 1] = -f3x, -f3y
+    guide_forces(w_i, y, m_, P, ga, fw, Z, modal)
+
+
+@njit
+def rhs_kernel(
+    w_i, y, P, K4, c4, wn, wt, wo, wp, wm, wb, kq, dq, a, Pm, G, cv, ga, gm, Z, n, frozen, dy, fw
+):
+    h = P[H]
+    m_ = 7 + n + 3 * Z
+    for k in range(m_):
+        dy[k] = y[m_ + k]
+    o_r, o_p, o_s = 7 + n, 7 + n + Z, 7 + n + 2 * Z
+    Oix, Oiy, Oox, Ooy = y[0], y[1], y[2], y[3]
+    dOix, dOiy, dOox, dOoy = y[m_], y[m_ + 1], y[m_ + 2], y[m_ + 3]
+    cx, cy, th = y[4], y[5], y[6]
+    dcx, dcy, w_c = y[m_ + 4], y[m_ + 5], y[m_ + 6]
+    ct, st = math.cos(th), math.sin(th)
+    modal = n > 0 and not frozen
+    qn = modal_norm(y, n) if modal else 0.0
+    Fi_x = 0.0
+    Fi_y = 0.0
+    Fo_x = 0.0
+    Fo_y = 0.0
+    Fc_x = 0.0
+    Fc_y = 0.0
+    Mc = 0.0
+    Qq = np.zeros(n)
+    m = P[MR]
+    use_t = P[TRAC] == 1.0
+    for j in range(Z):
+        r, dr, dphi = y[o_r + j], y[m_ + o_r + j], y[m_ + o_p + j]
+        w = y[m_ + o_s + j]
+        px, py, vx, vy, cphi, sphi, pbx, pby, vbx, vby = roller_in_cage(
+            j, y, m_, n, Z, cx, cy, ct, st, dcx, dcy, w_c
+        )
+        # inner race
+        dix, diy = px - Oix, py - Oiy
+        di = math.sqrt(dix * dix + diy * diy)
+        nix, niy = dix / di, diy / di
+        d0 = P[RI] + h - di
+        dd0 = -((vx - dOix) * nix + (vy - dOiy) * niy)
+        ur0 = (-dOix * niy + dOiy * nix) + w_i * (di - h)
+        uw0 = (-vx * niy + vy * nix) - w * h
+        s0 = ur0 - uw0
+        Q0 = normal(d0, dd0, K4[0], c4[0], P)
+        T0 = friction(s0, 0.5 * (ur0 + uw0), P) * Q0 if use_t else 0.0
+        # outer race
+        dox, doy = px - Oox, py - Ooy
+        do = math.sqrt(dox * dox + doy * doy)
+        nox, noy = dox / do, doy / do
+        d1 = do + h - P[RO]
+        dd1 = (vx - dOox) * nox + (vy - dOoy) * noy
+        ur1 = (-dOox * noy + dOoy * nox) + P[WO] * (do + h)
+        uw1 = (-vx * noy + vy * nox) + w * h
+        s1 = ur1 - uw1
+        Q1 = normal(d1, dd1, K4[1], c4[1], P)
+        T1 = friction(s1, 0.5 * (ur1 + uw1), P) * Q1 if use_t else 0.0
+        # pockets (cage frame)
+        Cp = P[CP]
+        f2x, f2y, f3x, f3y, T2, T3 = pocket_wall_forces(
+            j, pbx, pby, vbx, vby, (w - w_c) * h, y, m_, n, modal, qn, wn, wt, wo, wp, wm, wb,
+            K4, c4, P,
+        )  # fmt: skip
+        n2x, n2y = wn[0, j, 0], wn[0, j, 1]
+        n3x, n3y = wn[1, j, 0], wn[1, j, 1]
+        # forces on the roller
+        Fix = Q0 * nix - T0 * niy
+        Fiy = Q0 * niy + T0 * nix
+        Fox = -Q1 * nox - T1 * noy
+        Foy = -Q1 * noy + T1 * nox
+        fw[j, 0], fw[j, 1] = -f2x, -f2y
+        fw[Z + j, 0], fw[Z + j, 1] = -f3x, -f3y
+        fbx, fby = f2x + f3x, f2y + f3y
+        fpx, fpy = ct * fbx - st * fby, st * fbx + ct * fby
+        Mz = h * (T1 - T0 + T2 - T3)
+        c2x, c2y = pbx - h * n2x, pby - h * n2y
+        c3x, c3y = pbx - h * n3x, pby - h * n3y
+        Mc -= (c2x * f2y - c2y * f2x) + (c3x * f3y - c3y * f3x)
+        if modal and (f2x != 0.0 or f2y != 0.0 or f3x != 0.0 or f3y != 0.0):
+            for k in range(n):
+                Qq[k] -= (
+                    wp[j, 0, k] * f2x + wp[j, 1, k] * f2y + wm[j, 0, k] * f3x + wm[j, 1, k] * f3y
+                )
+        Fx = Fix + Fox + fpx + m * P[GX]
+        Fy = Fiy + Foy + fpy + m * P[GY]
+        Fr = Fx * cphi + Fy * sphi
+        Fphi = -Fx * sphi + Fy * cphi
+        if P[DRAG] == 1.0:
+            V = r * dphi
+            Fphi -= 0.5 * P[CD] * P[RHO] * P[AREA] * V * abs(V)
+            ksp = 0.5 * (math.pi * 2.0 * h * P[LEN]) * 2.0 * h * P[ETAM] * h / Cp
+            Mz -= ksp * (w - w_c)
+        dy[m_ + o_r + j] = Fr / m + r * dphi * dphi
+        dy[m_ + o_p + j] = (Fphi / m - 2.0 * dr * dphi) / r
+        dy[m_ + o_s + j] = Mz / P[JR]
+        Fi_x -= Fix
+        Fi_y -= Fiy
+        Fo_x -= Fox
+        Fo_y -= Foy
+        Fc_x -= fpx
+        Fc_y -= fpy
+    # guide film on the cage (reaction on the inner ring)
+    Fgx, Fgy, Mdrag = guide_forces(w_i, y, m_, P, ga, fw, Z, modal)
+    ng = ga.size
+    if modal and ng > 0:
+        for g in range(ng):
+            for k in range(n):
+                Qq[k] += gm[g, 0, k] * fw[2 * Z + g, 0] + gm[g, 1, k] * fw[2 * Z + g, 1]
     # rings
     dy[m_] = (Fi_x - Fgx + P[LX]) / P[MI] + P[GX]
     dy[m_ + 1] = (Fi_y - Fgy + P[LY]) / P[MI] + P[GY]
@@ -395,7 +499,31 @@ def rhs_kernel(
 
 @njit
 def jac_kernel(
-    w_i, y, f0, scale, P, K4, c4, wn, wt, wo, wp, wm, kq, dq, a, Pm, G, cv, ga, gm, Z, n, frozen, J
+    w_i,
+    y,
+    f0,
+    scale,
+    P,
+    K4,
+    c4,
+    wn,
+    wt,
+    wo,
+    wp,
+    wm,
+    wb,
+    kq,
+    dq,
+    a,
+    Pm,
+    G,
+    cv,
+    ga,
+    gm,
+    Z,
+    n,
+    frozen,
+    J,
 ):
     N = y.size
     m_ = 7 + n + 3 * Z
@@ -426,6 +554,7 @@ def jac_kernel(
             wo,
             wp,
             wm,
+            wb,
             kq,
             dq,
             a,
@@ -471,6 +600,7 @@ class CompiledModel:
             d["wo"],
             d["wp"],
             d["wm"],
+            d["wb"],
             d["kq"],
             d["dq"],
             d["a"],

@@ -167,7 +167,7 @@ class RootStressRecorder:
 
     With a ``RootStressOperator`` (a ReducedCage) the step is evaluated in compiled code
     (``root_stress_kernel.record_step``): the interface forces of the step from the compiled
-    right-hand side at the accepted state itself (``model.compiled``; else
+    model's interface kernel at the accepted state itself (``model.compiled``; else
     ``model.interface_forces``), the exact stress of ``n_candidates`` candidate elements
     (first the hottest of the ``front`` elements, default ``reduced.root_front_mask``: where
     the reduction found the maxima of von Mises, |opening| and max principal of random load
@@ -350,10 +350,10 @@ class RootStressRecorder:
             if not ev.ready:
                 comp.rhs(t, y, out=self._dy, interface_out=ev.F)
                 ev.start(ev.x_of(y, ev.F))
-                out = ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+                out = ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
                 ev.cnt[rk.CNT_GROUP_EVALUATIONS] = ev.cnt[rk.CNT_STEPS_WITH_GROUPS] = 0
                 return out
-            return ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+            return ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
         f = np.asarray(self.model.interface_forces(t, y), dtype=float)[:, : ev.force_shape[1]]
         f = np.ascontiguousarray(f)
         if not ev.ready:
@@ -373,7 +373,7 @@ class RootStressRecorder:
         if comp is not None and ev.ready:  # the common case, kept short
             if not (y.flags.writeable and y.flags.c_contiguous):  # CVODE's read-only view
                 y = np.array(y, dtype=float)  # (one numba specialisation only)
-            out = ev.step_rhs(self.model.inner_omega(t), comp._args, self._dy, y, t_rec, angle)
+            out = ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
             vm = float(out[0])
             if vm > self.max_pa:
                 self._x_at_max = ev.x.copy()

@@ -6,9 +6,10 @@ RootStressOperator``): sigma_e = B_e x for root element e, and its von Mises str
 seminorm vm_e(x) = |A_e x| with A_e = M B_e (M the square root of the von Mises quadratic
 form). At every accepted integrator step ``record_step`` evaluates
 
-* the interface forces of the state: with the compiled model, ``compiled.rhs_kernel`` at
-  the accepted state itself (its work array ``fw`` holds the pocket-wall and bore-patch
-  forces; x is built from ``fw`` directly, B's columns being permuted into ``fw``'s order);
+* the interface forces of the state: with the compiled model, ``compiled.interface_kernel``
+  at the accepted state itself (the pocket-wall and bore-patch forces of ``rhs_kernel``'s
+  work array ``fw`` by the same functions, without the rest of the right-hand side; x is
+  built from ``fw`` directly, B's columns being permuted into ``fw``'s order);
 * sigma_e exactly on a few candidate elements (the hottest);
 * a rigorous bound for every other element, in groups of elements that each keep their own
   anchor state x_g (the state of the group's last exact evaluation) and its group maxima
@@ -52,16 +53,11 @@ import math
 
 import numpy as np
 
-from workbench.dynamics.compiled import rhs_kernel
-from workbench.dynamics.laws._jit import HAVE_NUMBA, njit
+from workbench.dynamics.compiled import interface_kernel
+from workbench.dynamics.laws._jit import njit, njit_options
 
-if HAVE_NUMBA:
-    import numba
-
-    # the products may be summed in any order (SIMD); nothing else relaxes IEEE semantics
-    njit_sum = numba.njit(cache=True, fastmath={"reassoc", "contract"})
-else:  # pragma: no cover - numba is optional
-    njit_sum = njit
+# the products may be summed in any order (SIMD); nothing else relaxes IEEE semantics
+njit_sum = njit_options(fastmath={"reassoc", "contract"})
 
 # indices of the float state vector ``st`` of ``record_step``
 (
@@ -491,16 +487,16 @@ def record_packed(y, A2, L, Bc, fb, ib, t_rec, angle):
 
 
 @njit
-def record_packed_rhs(w_i, rhs_args, dy, y, A2, L, Bc, fb, ib, t_rec, angle):
-    """``record_packed`` with the interface forces of the compiled right-hand side at y:
-    ``rhs_kernel(w_i, y, *rhs_args, dy, F)`` fills F with the forces on the pocket walls
+def record_packed_rhs(w_i, rhs_args, y, A2, L, Bc, fb, ib, t_rec, angle):
+    """``record_packed`` with the interface forces of the compiled model at y:
+    ``interface_kernel(w_i, y, *rhs_args, F)`` fills F with the forces on the pocket walls
     (plus, minus) and the bore patches (``CompiledModel.rhs``'s ``interface_out``)."""
     nf, c = ib[H_NF], ib[H_C]
     F = fb[ib[H_F] : ib[H_F] + nf * c].reshape((nf, c))
     for i in range(nf):
         for j in range(c):
             F[i, j] = 0.0
-    rhs_kernel(w_i, y, *rhs_args, dy, F)
+    interface_kernel(w_i, y, *rhs_args, F)
     record_packed(y, A2, L, Bc, fb, ib, t_rec, angle)
 
 
@@ -755,10 +751,10 @@ class StepEvaluator:
         record_packed(y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle)
         return self.out
 
-    def step_rhs(self, w_i, rhs_args, dy, y, t_rec: float, angle: float) -> np.ndarray:
-        """``record_packed_rhs``: the forces from the compiled right-hand side at y."""
+    def step_rhs(self, w_i, rhs_args, y, t_rec: float, angle: float) -> np.ndarray:
+        """``record_packed_rhs``: the forces from the compiled model's interface kernel at y."""
         record_packed_rhs(
-            w_i, rhs_args, dy, y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle
+            w_i, rhs_args, y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle
         )
         return self.out
 

@@ -137,6 +137,10 @@ def land_contact_friction(Q, mu, omega_land, omega_cage, radius, v_reg):
 # ---------------------------------------------------------------- the film on the flexible cage
 # Quadrature points of the active (pressurised) half-film for the patch distribution.
 FILM_SAMPLES = 96
+# cos and sin of the sample angles (m + 1/2) pi / FILM_SAMPLES of the half (0, pi); the half
+# (-pi, 0) is their negatives
+_FILM_COS = np.cos((np.arange(FILM_SAMPLES) + 0.5) * math.pi / FILM_SAMPLES)
+_FILM_SIN = np.sin((np.arange(FILM_SAMPLES) + 0.5) * math.pi / FILM_SAMPLES)
 
 
 @njit
@@ -209,29 +213,63 @@ def guide_patch_forces(
     by the two patches that bracket it. The sampled resultant differs from the closed form
     by the quadrature error only; that residual is spread in proportion to the patch loads,
     so that the patch forces sum exactly to (Fx, Fy): the modal load and the rigid-body load
-    are the same film.
+    are the same film. The samples' cos and sin come from a table and their bore angles
+    increase by a constant step, so the bracketing patch is found by walking forward (no
+    transcendental function and no search inside the loop; ``share_to_patches``'s hats).
     """
     G = patch_angles.size
     for k in range(G):
         out[k, 0] = 0.0
         out[k, 1] = 0.0
     ct, st = math.cos(theta_cage), math.sin(theta_cage)
+    # the active half starts at 0 (omega_eff >= 0) or -pi: cos, sin of theta from the table
+    sign = 1.0 if omega_eff >= 0.0 else -1.0
     start = 0.0 if omega_eff >= 0.0 else -math.pi
     d = math.pi / FILM_SAMPLES
     sx = 0.0
     sy = 0.0
     if P != 0.0:
+        cp, sp = math.cos(psi), math.sin(psi)
+        two_pi = 2.0 * math.pi
+        pa0 = patch_angles[0]
+        # bore angle of the samples in the cage frame, from the first patch, increasing by d
+        rel0 = (psi + start + 0.5 * d - theta_cage - pa0) % two_pi
+        k = 0
+        lo = 0.0
+        hi = patch_angles[1] - pa0 if G > 1 else two_pi
+        while rel0 >= hi and k < G - 1:
+            k += 1
+            lo = hi
+            hi = patch_angles[k + 1] - pa0 if k < G - 1 else two_pi
+        wrapped = False
         for m in range(FILM_SAMPLES):
-            th = start + (m + 0.5) * d
-            f = P * d * short_bearing_angular_pressure(th, eps_h, eps_dot, omega_eff)
-            a = psi + th
-            fx, fy = f * math.cos(a), f * math.sin(a)
+            cth, sth = sign * _FILM_COS[m], sign * _FILM_SIN[m]
+            f = P * d * (omega_eff * eps_h * sth - 2.0 * eps_dot * cth) / (1.0 + eps_h * cth) ** 3
+            fx, fy = f * (cp * cth - sp * sth), f * (sp * cth + cp * sth)
             sx += fx
             sy += fy
-            # to the cage frame
-            share_to_patches(
-                a - theta_cage, ct * fx + st * fy, -st * fx + ct * fy, patch_angles, out
-            )
+            # to the cage frame, shared by the two patches that bracket the sample
+            fbx, fby = ct * fx + st * fy, -st * fx + ct * fy
+            if G == 1:
+                out[0, 0] += fbx
+                out[0, 1] += fby
+                continue
+            r = rel0 + m * d
+            if r >= two_pi:
+                r -= two_pi
+                if not wrapped:
+                    wrapped = True
+                    k, lo, hi = 0, 0.0, patch_angles[1] - pa0
+            while r >= hi and k < G - 1:
+                k += 1
+                lo = hi
+                hi = patch_angles[k + 1] - pa0 if k < G - 1 else two_pi
+            w = (r - lo) / (hi - lo)
+            k2 = k + 1 if k < G - 1 else 0
+            out[k, 0] += (1.0 - w) * fbx
+            out[k, 1] += (1.0 - w) * fby
+            out[k2, 0] += w * fbx
+            out[k2, 1] += w * fby
     if closed_r != 0.0:
         a = psi + math.pi
         fx, fy = -closed_r * math.cos(a), -closed_r * math.sin(a)
