@@ -19,7 +19,11 @@ def test_defaults_validate_and_mixture_rules():
 def test_toml_round_trip_keeps_dynamics(tmp_path):
     c = n1013()
     c.dynamics = dataclasses.replace(
-        c.dynamics, traction_law="ehl", method="cvode", guide_contact_stiffness_n_m=2e9
+        c.dynamics,
+        traction_law="ehl",
+        method="cvode",
+        guide_contact="penalty",
+        guide_contact_stiffness_n_m=2e9,
     )
     save_toml(c, tmp_path / "c.toml")
     assert load_toml(WorkbenchConfig, tmp_path / "c.toml").dynamics == c.dynamics
@@ -62,6 +66,21 @@ def test_bad_values_name_field(field, value):
         opts.validate()
     assert info.value.field == f"dynamics.{field}", str(info.value)
     assert repr(value) in str(info.value) or str(value) in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "field, value", [("guide_eps_max", 0.9), ("guide_contact_stiffness_n_m", 2e8)]
+)
+def test_penalty_only_fields_are_refused_under_the_hertz_closure(field, value):
+    # they act only with guide_contact = "penalty": under "hertz" a changed value would enter
+    # the cache key and the report without changing the answer
+    opts = dataclasses.replace(DynamicsOptions(), **{field: value})
+    assert opts.guide_contact == "hertz"
+    with pytest.raises(ConfigError) as info:
+        opts.validate()
+    assert info.value.field == f"dynamics.{field}"
+    assert "penalty" in str(info.value) and str(value) in str(info.value)
+    dataclasses.replace(opts, guide_contact="penalty").validate()  # taken there
 
 
 def test_bad_value_through_workbench_config():

@@ -133,7 +133,8 @@ class DynamicsOptions:
     # lubricated: 0.1 (copper alloys on steel, boundary lubrication 0.05-0.15: Rabinowicz,
     # Friction and Wear of Materials, 2nd ed., 1995, ch. 4; Bowden & Tabor 1950). ASSUMED.
     guide_contact_friction: float = 0.1
-    # guide_contact = "penalty" only: eccentricity ratio at which the film is taken as closed
+    # guide_contact = "penalty" only (a changed value is refused under "hertz"): eccentricity
+    # ratio at which the film is taken as closed
     # (ASSUMED 0.95) and the linear penalty stiffness [N/m] beyond it (a penalty, not a
     # physical value; Adams IMPACT practice).
     guide_eps_max: float = 0.95
@@ -294,6 +295,20 @@ class DynamicsOptions:
         if not (isinstance(self.guide_eps_max, (int, float)) and 0 < self.guide_eps_max < 1):
             raise ConfigError(f"{p}.guide_eps_max", self.guide_eps_max, "must lie in (0, 1)")
         _positive(f"{p}.guide_contact_stiffness_n_m", self.guide_contact_stiffness_n_m)
+        if self.guide_contact != "penalty":
+            # an option that does nothing must not be taken: it would enter the cache key
+            # and the report without changing the answer
+            for name in ("guide_eps_max", "guide_contact_stiffness_n_m"):
+                default = type(self).__dataclass_fields__[name].default
+                if getattr(self, name) != default:
+                    raise ConfigError(
+                        f"{p}.{name}",
+                        getattr(self, name),
+                        f'acts only with guide_contact = "penalty" (here "{self.guide_contact}",'
+                        f" whose film limit follows from the roughness and the film parameter"
+                        f" and whose land contact is Hertzian); leave it at {default:g} or set"
+                        f' guide_contact = "penalty"',
+                    )
         _non_negative(f"{p}.guide_roughness_cage_um", self.guide_roughness_cage_um)
         _non_negative(f"{p}.guide_roughness_land_um", self.guide_roughness_land_um)
         _positive(f"{p}.guide_film_parameter_min", self.guide_film_parameter_min)
