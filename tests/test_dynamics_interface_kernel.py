@@ -78,15 +78,11 @@ def _walls(model, y):
 
 
 def test_interface_kernel_gives_the_rhs_forces_bit_for_bit():
-    from workbench.dynamics.compiled import interface_kernel
-
     model = _model()
-    comp = model.compiled
     for seed in range(3):
         y = _state(model, 1e-6, np.random.default_rng(seed))
         _, fw = _rhs(model, y)
-        got = np.zeros_like(fw)
-        interface_kernel(model.inner_omega(0.0), y, *comp._args, got)
+        got = model.compiled.interface_array(0.0, y)  # the packed call the recorder makes
         assert np.abs(fw).max() > 0
         assert np.array_equal(got, fw)
 

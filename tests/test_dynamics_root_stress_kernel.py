@@ -195,3 +195,48 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     assert np.allclose(sf.von_mises_pa, exact, rtol=1e-9, atol=0)
     assert np.allclose(sf.max_principal_pa, s1_ref, rtol=1e-9, atol=1e-9 * np.abs(s1_ref).max())
     assert np.allclose(sf.opening_pa, op_ref, rtol=1e-9, atol=1e-9 * np.abs(op_ref).max())
+
+
+def test_batched_recording_gives_the_one_call_per_step_values_bit_for_bit(monkeypatch):
+    # the recorder keeps accepted states for one compiled call per BATCH_STEPS steps; with
+    # a batch of one it makes one call per step: the two must record the same numbers
+    import workbench.dynamics.root_stress as rs
+    from workbench.dynamics.integrate import integrate
+    from workbench.dynamics.simulate import build_model
+    from workbench.dynamics.start import flexible_start
+
+    cfg = n1013()
+    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
+    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
+    red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
+    model = build_model(cfg, red)
+    y0, _ = model.quasi_static_state(cage_on_film=True)
+    y0 = flexible_start(model, 0.0, y0)
+    states = []
+    integrate(
+        model,
+        y0,
+        (0.0, 2e-4),
+        rtol=cfg.dynamics.rtol,
+        atol=model.atol_from_options(cfg.dynamics),
+        on_step=lambda t, y: states.append((t, np.array(y))),
+    )
+    assert len(states) > 3 * rs.BATCH_STEPS  # several full batches and a partial one
+
+    def record(batch):
+        monkeypatch.setattr(rs, "BATCH_STEPS", batch)
+        rec = RootStressRecorder(model, red, n_candidates=3, group_size=8, t_offset=1e-3)
+        for t, y in states:
+            y = y.copy()
+            y.flags.writeable = False  # as CVODE hands them
+            rec(t, y)
+        return rec
+
+    one, many = record(1), record(rs.BATCH_STEPS)
+    a, b = one.steps(), many.steps()
+    for name in ("time_s", "von_mises_pa", "max_principal_pa", "opening_pa", "cage_angle_rad"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+    assert (one.max_pa, one.t_of_max_s) == (many.max_pa, many.t_of_max_s)
+    assert np.array_equal(one.tensor_at_max, many.tensor_at_max)
+    assert one.group_evaluations == many.group_evaluations > 0
+    assert a.time_s[0] == pytest.approx(states[0][0] + 1e-3)

@@ -21,13 +21,17 @@ import math
 
 import numpy as np
 
-from workbench.dynamics.laws._jit import HAVE_NUMBA, njit
+from workbench.dynamics.laws._jit import HAVE_NUMBA, njit, njit_options
 from workbench.dynamics.laws.guidance import (
     guide_patch_forces,
     land_contact_force,
     land_contact_friction,
     share_to_patches,
 )
+
+# small per-roller helpers inlined into their callers (numba IR inlining): a call would pass
+# every array argument as a struct of pointers and shapes, 25 rollers x 2 times per step
+njit_inline = njit_options(inline="always")
 
 # indices of the scalar parameter vector
 (
@@ -206,7 +210,7 @@ def modal_norm(y, n):
     return math.sqrt(acc)
 
 
-@njit
+@njit_inline
 def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt, wo, wp, wm, wb, K4, c4, P):  # fmt: skip
     """Contact forces of roller j on its pocket's two walls (cage frame, on the roller).
 
@@ -217,7 +221,8 @@ def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt,
     |u_n| = |sum_k (phi_k . n) q_k| <= ||phi . n||_2 ||q||_2 (Cauchy-Schwarz; ``wb`` holds
     ||phi . n||_2 per pocket and wall, ``qn`` = ||q||_2), carries no force: its normal law is
     exactly 0 for a non-positive approach, so the modal sums are skipped without changing a bit
-    of the result (the factor 1 + 1e-10 covers the round-off of the sum).
+    of the result (the factor 1 + 1e-10 covers the round-off of the sum); a wall the bound
+    does not clear has u_n summed, and the rates' sums only when it is in contact.
     """
     h = P[H]
     n2x, n2y, t2x, t2y = wn[0, j, 0], wn[0, j, 1], wt[0, j, 0], wt[0, j, 1]
@@ -226,24 +231,28 @@ def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt,
     r2 = h - (pbx * n2x + pby * n2y - wo[0, j])
     r3 = h - (pbx * n3x + pby * n3y - wo[1, j])
     f2x = f2y = f3x = f3y = T2 = T3 = 0.0
-    if not modal or r2 + wb[j, 0] * qn * (1.0 + 1e-10) > 0.0:
-        unp = dunp = dutp = 0.0
+    unp = dunp = dutp = 0.0
+    if modal and r2 + wb[j, 0] * qn * (1.0 + 1e-10) > 0.0:
+        for k in range(n):
+            unp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * y[7 + k]
+    if r2 + unp > 0.0:  # in contact (the rates only then: no force otherwise)
         if modal:
             for k in range(n):
-                qk, dqk = y[7 + k], y[m_ + 7 + k]
-                unp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * qk
+                dqk = y[m_ + 7 + k]
                 dunp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * dqk
                 dutp += (wp[j, 0, k] * t2x + wp[j, 1, k] * t2y) * dqk
         Q2 = normal(r2 + unp, -(vbx * n2x + vby * n2y) + dunp, K4[2], c4[2], P)
         uw2 = (vbx * t2x + vby * t2y) - wrel
         T2 = friction(uw2 - dutp, 0.5 * (uw2 + dutp), P) * Q2 if use_f else 0.0
         f2x, f2y = Q2 * n2x - T2 * t2x, Q2 * n2y - T2 * t2y
-    if not modal or r3 + wb[j, 1] * qn * (1.0 + 1e-10) > 0.0:
-        unm = dunm = dutm = 0.0
+    unm = dunm = dutm = 0.0
+    if modal and r3 + wb[j, 1] * qn * (1.0 + 1e-10) > 0.0:
+        for k in range(n):
+            unm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * y[7 + k]
+    if r3 + unm > 0.0:
         if modal:
             for k in range(n):
-                qk, dqk = y[7 + k], y[m_ + 7 + k]
-                unm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * qk
+                dqk = y[m_ + 7 + k]
                 dunm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * dqk
                 dutm += (wm[j, 0, k] * t3x + wm[j, 1, k] * t3y) * dqk
         Q3 = normal(r3 + unm, -(vbx * n3x + vby * n3y) + dunm, K4[3], c4[3], P)
@@ -253,7 +262,7 @@ def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt,
     return f2x, f2y, f3x, f3y, T2, T3
 
 
-@njit
+@njit_inline
 def roller_in_cage(j, y, m_, n, Z, cx, cy, ct, st, dcx, dcy, w_c):
     """Roller j's centre in the cage frame: (px, py, vx, vy, cphi, sphi, pbx, pby, vbx, vby)
     with (px, py), (vx, vy) its inertial position and velocity."""
@@ -337,9 +346,7 @@ def guide_forces(w_i, y, m_, P, ga, fw, Z, modal):
 
 
 @njit
-def interface_kernel(
-    w_i, y, P, K4, c4, wn, wt, wo, wp, wm, wb, kq, dq, a, Pm, G, cv, ga, gm, Z, n, frozen, fw
-):
+def interface_kernel(w_i, y, P, K4, c4, wn, wt, wo, wp, wm, wb, ga, Z, n, frozen, fw):
     """The interface forces of ``rhs_kernel`` alone (its ``fw``: the forces on the pocket
     walls, plus then minus, and on the bore patches, cage frame), the same arithmetic by the
     same functions: what the per-step root stress needs, without the races, the modal
@@ -363,6 +370,61 @@ def interface_kernel(
         fw[j, 0], fw[j, 1] = -f2x, -f2y
         fw[Z + j, 0], fw[Z + j, 1] = -f3x, -f3y
     guide_forces(w_i, y, m_, P, ga, fw, Z, modal)
+
+
+# the arrays of ``interface_kernel`` as views of one float buffer: header of the int buffer
+(I_P, I_K4, I_C4, I_WN, I_WT, I_WO, I_WP, I_WM, I_WB, I_GA, I_END, I_Z, I_N, I_FROZEN) = range(14)
+
+
+def pack_interface(
+    d: dict, Z: int, n: int, frozen: bool, inner_speed: float = 0.0, ramp_s: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """(pf, pi): ``interface_kernel``'s arrays of ``pack_parameters`` in one float buffer
+    and their offsets (a numba call costs ~0.1 us per argument to dispatch, and a tuple of
+    arrays as much per element; the per-step root stress calls it at every step), then the
+    inner ring's speed and its ramp time (``inner_speed_of``)."""
+    names = ("P", "K4", "c4", "wn", "wt", "wo", "wp", "wm", "wb", "ga")
+    parts = [np.ascontiguousarray(d[k], dtype=float).ravel() for k in names]
+    offsets = np.cumsum([0] + [a.size for a in parts])
+    pi = np.zeros(I_FROZEN + 1, dtype=np.int64)
+    pi[: I_END + 1] = offsets
+    pi[I_Z], pi[I_N], pi[I_FROZEN] = Z, n, int(frozen)
+    return np.concatenate(parts + [np.array([inner_speed, ramp_s], dtype=float)]), pi
+
+
+@njit
+def inner_speed_of(t, pf, pi):
+    """``BearingModel.inner_omega``: the speed stored by ``pack_interface``, ramped in
+    linearly from 0 over its ramp time."""
+    w, ramp = pf[pi[I_END]], pf[pi[I_END] + 1]
+    if ramp > 0.0 and t < ramp:
+        return w * max(t, 0.0) / ramp
+    return w
+
+
+@njit
+def interface_packed(w_i, y, pf, pi, fw):
+    """``interface_kernel`` with its arrays unpacked from ``pack_interface``'s buffers."""
+    Z, n = pi[I_Z], pi[I_N]
+    ng = pi[I_END] - pi[I_GA]
+    interface_kernel(
+        w_i,
+        y,
+        pf[pi[I_P] : pi[I_K4]],
+        pf[pi[I_K4] : pi[I_C4]],
+        pf[pi[I_C4] : pi[I_WN]],
+        pf[pi[I_WN] : pi[I_WT]].reshape((2, Z, 2)),
+        pf[pi[I_WT] : pi[I_WO]].reshape((2, Z, 2)),
+        pf[pi[I_WO] : pi[I_WP]].reshape((2, Z)),
+        pf[pi[I_WP] : pi[I_WM]].reshape((Z, 2, n)),
+        pf[pi[I_WM] : pi[I_WB]].reshape((Z, 2, n)),
+        pf[pi[I_WB] : pi[I_GA]].reshape((Z, 2)),
+        pf[pi[I_GA] : pi[I_GA] + ng],
+        Z,
+        n,
+        pi[I_FROZEN] != 0,
+        fw,
+    )
 
 
 @njit
@@ -613,6 +675,9 @@ class CompiledModel:
             m.cage.n_modes,
             bool(m.freeze_modes),
         )
+        self.packed_interface = pack_interface(
+            d, m.n_rollers, m.cage.n_modes, m.freeze_modes, m.inner_speed, m.speed_ramp_s
+        )
         self._scale = m.atol_vector() * 1e3
         self._fw = np.zeros((2 * m.n_rollers + d["ga"].size, 2))
         self._dy = np.empty(m.layout.size)
@@ -631,6 +696,13 @@ class CompiledModel:
         fw = self._fw if interface_out is None else interface_out
         self._rhs(self.model.inner_omega(t), self._writable(y), *self._args, out, fw)
         return out
+
+    def interface_array(self, t, y, out=None) -> np.ndarray:
+        """((2 Z + G, 2)) the forces on the pocket walls (plus, minus) and the bore patches,
+        cage frame, by ``interface_kernel`` alone: ``rhs``'s ``interface_out``, bit for bit."""
+        fw = np.zeros_like(self._fw) if out is None else out
+        interface_packed(self.model.inner_omega(t), self._writable(y), *self.packed_interface, fw)
+        return fw
 
     def interface_forces(self, t, y) -> np.ndarray:
         """(r, 3) interface forces [N] of state y, cage frame, in ``interface_names`` order."""

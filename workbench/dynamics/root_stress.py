@@ -25,7 +25,7 @@ import numpy as np
 
 from workbench.contracts import RootStressSteps
 from workbench.dynamics.laws._jit import njit
-from workbench.dynamics.root_stress_kernel import element_measures
+from workbench.dynamics.root_stress_kernel import element_measures, record_batch
 from workbench.errors import ConfigError
 from workbench.fe.stress import von_mises
 
@@ -116,6 +116,10 @@ _VM_ROOT = _von_mises_root()
 # beyond it the history holds the hottest elements only (8822 elements x 5001 samples of a
 # 0.25 s run on the 1.5 mm mesh would be 2.1 GB).
 HISTORY_BYTES = 256 * 2**20
+# initial rows of the recorder's step series (doubled when full)
+SERIES_ROWS = 1 << 14
+# accepted steps recorded per compiled call (``RootStressRecorder._flush``)
+BATCH_STEPS = 64
 
 
 class RootStressOperator:
@@ -218,10 +222,20 @@ class RootStressRecorder:
             lay.vel("cage").start + 2,
             lay.pos("cage").start + 2,
         )
-        self._rows: list[tuple[float, float, float, float, float]] = []
-        self.max_pa = -math.inf
-        self.t_of_max_s = math.nan
+        # one row per recorded step: time, von Mises, max principal, opening, cage angle
+        self._series = np.empty((SERIES_ROWS, 5))
+        self._n = 0
+        self._max_pa = -math.inf
+        self._t_of_max_s = math.nan
         self._tensor_at_max = self._x_at_max = None
+        # accepted states waiting for one compiled call (``_flush``), with the compiled
+        # model they belong to
+        self._batch_t = np.empty(BATCH_STEPS)
+        self._batch_y = None
+        self._pending = 0
+        self._batch_comp = None
+        self._track = np.array([-math.inf, math.nan])
+        self._x_track = None
         self.wall_s = 0.0  # time spent in the per-step evaluation (benchmark)
         self.setup_s = 0.0  # of which the first step's (every element, the bound's data)
         self.operator = RootStressOperator.of(reduced)
@@ -282,6 +296,7 @@ class RootStressRecorder:
     @property
     def candidates(self) -> np.ndarray | None:
         """The elements evaluated at every step (indices of the root elements)."""
+        self._flush()
         if self._fast is None or not self._fast.ready or not self._subset:
             return None
         return self._fast.candidates
@@ -291,6 +306,7 @@ class RootStressRecorder:
 
         if self._fast is None:
             return 0
+        self._flush()
         return int(self._fast.cnt[getattr(rk, which)])
 
     @property
@@ -330,7 +346,7 @@ class RootStressRecorder:
         the whole region fits in ``HISTORY_BYTES``, else the candidates (the hottest) and the
         element of the running maximum (the dataset's ``root_element`` coordinate names them)."""
         k = self.operator.n_elements if self.operator is not None else 0
-        cands = self.candidates
+        cands = self.candidates  # (after the waiting steps are recorded)
         if cands is None or n_samples * k * 48 <= HISTORY_BYTES:
             return None
         idx = set(cands.tolist())
@@ -350,10 +366,10 @@ class RootStressRecorder:
             if not ev.ready:
                 comp.rhs(t, y, out=self._dy, interface_out=ev.F)
                 ev.start(ev.x_of(y, ev.F))
-                out = ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
+                out = ev.step_rhs(self.model.inner_omega(t), comp.packed_interface, y, t_rec, angle)
                 ev.cnt[rk.CNT_GROUP_EVALUATIONS] = ev.cnt[rk.CNT_STEPS_WITH_GROUPS] = 0
                 return out
-            return ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
+            return ev.step_rhs(self.model.inner_omega(t), comp.packed_interface, y, t_rec, angle)
         f = np.asarray(self.model.interface_forces(t, y), dtype=float)[:, : ev.force_shape[1]]
         f = np.ascontiguousarray(f)
         if not ev.ready:
@@ -366,56 +382,121 @@ class RootStressRecorder:
 
     def __call__(self, t: float, y: np.ndarray) -> None:
         start = time.perf_counter()
-        angle = float(y[self._th])
-        t_rec = t + self.t_offset
         ev = self._fast
         comp = self.model.compiled if self._use_compiled else None
-        if comp is not None and ev.ready:  # the common case, kept short
-            if not (y.flags.writeable and y.flags.c_contiguous):  # CVODE's read-only view
-                y = np.array(y, dtype=float)  # (one numba specialisation only)
-            out = ev.step_rhs(self.model.inner_omega(t), comp._args, y, t_rec, angle)
-            vm = float(out[0])
-            if vm > self.max_pa:
-                self._x_at_max = ev.x.copy()
-                self.max_pa, self.t_of_max_s = vm, t_rec
+        if comp is not None and ev.ready:  # the common case: the state waits for its batch
+            if self._pending == BATCH_STEPS or comp is not self._batch_comp:
+                self._flush(timed=False)  # (inside this call's own time)
+                self._batch_comp = comp
+            k = self._pending
+            self._batch_y[k] = y
+            self._batch_t[k] = t
+            self._pending = k + 1
             self.wall_s += time.perf_counter() - start
-            self._rows.append((t_rec, vm, float(out[1]), float(out[2]), angle))
             return
+        angle = float(y[self._th])
+        t_rec = t + self.t_offset
         if self._fast is not None:
             first = not self._fast.ready
             out = self._step_fast(t, y, t_rec, angle)
             if first:
                 self.setup_s = time.perf_counter() - start
+                self._batch_y = np.empty((BATCH_STEPS, y.size))
             vm, s1, op = float(out[0]), float(out[1]), float(out[2])
-            if vm > self.max_pa:
+            if vm > self._max_pa:
                 self._x_at_max = self._fast.x.copy()
         else:
             sig = self.stress(t, y)
             if sig.size == 0:
                 return
             vm, s1, op = stress_measures(sig, self._normal)
-            if vm > self.max_pa:
+            if vm > self._max_pa:
                 self._tensor_at_max = sig
         self.wall_s += time.perf_counter() - start
-        self._rows.append((t_rec, vm, s1, op, angle))
-        if vm > self.max_pa:
-            self.max_pa, self.t_of_max_s = vm, t_rec
+        if self._n == self._series.shape[0]:
+            self._grow()
+        self._series[self._n] = (t_rec, vm, s1, op, angle)
+        self._n += 1
+        if vm > self._max_pa:
+            self._max_pa, self._t_of_max_s = vm, t_rec
+
+    def _flush(self, timed: bool = True) -> None:
+        """Record the waiting states in one compiled call (``root_stress_kernel.
+        record_batch``), in their order: the same values as one call per step. ``timed``:
+        add its time to ``wall_s`` (False when the caller times it)."""
+        k = self._pending
+        if not k:
+            return
+        start = time.perf_counter()
+        ev, comp = self._fast, self._batch_comp
+        while self._n + k > self._series.shape[0]:
+            self._grow()
+        track = self._track
+        track[0], track[1] = self._max_pa, self._t_of_max_s
+        if self._x_track is None:
+            self._x_track = np.empty(ev.x.size)
+        pf, pi = comp.packed_interface
+        record_batch(
+            self._batch_t,
+            self.t_offset,
+            self._batch_y,
+            k,
+            pf,
+            pi,
+            ev.A2,
+            ev.L,
+            ev.Bc,
+            ev.fb,
+            ev.ib,
+            self._series,
+            self._n,
+            track,
+            self._x_track,
+        )
+        self._n += k
+        self._pending = 0
+        if track[0] > self._max_pa:
+            self._max_pa, self._t_of_max_s = float(track[0]), float(track[1])
+            self._x_at_max = self._x_track.copy()
+        if timed:
+            self.wall_s += time.perf_counter() - start
+
+    @property
+    def max_pa(self) -> float:
+        """Running maximum of the von Mises root stress over every recorded step [Pa]."""
+        self._flush()
+        return self._max_pa
+
+    @property
+    def t_of_max_s(self) -> float:
+        """Time of ``max_pa`` [s] (recorded time: the run's time + t_offset)."""
+        self._flush()
+        return self._t_of_max_s
+
+    def _grow(self) -> None:
+        """Double the series buffer (t, von Mises, max principal, opening, cage angle)."""
+        grown = np.empty((2 * self._series.shape[0], 5))
+        grown[: self._n] = self._series[: self._n]
+        self._series = grown
 
     @property
     def tensor_at_max(self) -> np.ndarray | None:
         """(k, 6) root stress of every root element at the running maximum."""
+        self._flush()
         if self._x_at_max is not None:
             return self.operator.stress(self._fast.full_x(self._x_at_max))
         return self._tensor_at_max
 
     @property
     def samples(self) -> int:
-        return len(self._rows)
+        self._flush()
+        return self._n
 
     def steps(self) -> RootStressSteps | None:
-        if not self._rows:
+        self._flush()
+        if not self._n:
             return None
-        a = np.asarray(self._rows, dtype=float)
+        a = self._series[: self._n]
         # a step repeated at the same time (t0 of a restart) is kept once
         keep = np.r_[True, np.diff(a[:, 0]) > 0]
         a = a[keep]

@@ -7,7 +7,7 @@ seminorm vm_e(x) = |A_e x| with A_e = M B_e (M the square root of the von Mises 
 form). At every accepted integrator step ``record_step`` evaluates
 
 * the interface forces of the state: with the compiled model, ``compiled.interface_kernel``
-  at the accepted state itself (the pocket-wall and bore-patch forces of ``rhs_kernel``'s
+  (``interface_packed``) at the accepted state itself (the pocket-wall and bore-patch forces of ``rhs_kernel``'s
   work array ``fw`` by the same functions, without the rest of the right-hand side; x is
   built from ``fw`` directly, B's columns being permuted into ``fw``'s order);
 * sigma_e exactly on a few candidate elements (the hottest);
@@ -53,7 +53,7 @@ import math
 
 import numpy as np
 
-from workbench.dynamics.compiled import interface_kernel
+from workbench.dynamics.compiled import inner_speed_of, interface_packed
 from workbench.dynamics.laws._jit import njit, njit_options
 
 # the products may be summed in any order (SIMD); nothing else relaxes IEEE semantics
@@ -85,8 +85,9 @@ njit_sum = njit_options(fastmath={"reassoc", "contract"})
     CNT_RESETS,
     CNT_SUPER_FLAGGED,
     CNT_FLAGGED,
+    CNT_ELEMENT_CHECKS,  # elements of flagged groups checked by (1) one by one
     CNT_SIZE,
-) = range(7)
+) = range(8)
 # relative margin of the bound test against rounding of the products
 _ROUND = 1e-12
 # a step whose turned angle lies this close [rad] to a revolution boundary k 2 pi is
@@ -242,7 +243,7 @@ def _level_of_step(vm_c, st):
 @njit
 def record_step(
     y, q0, w_index, F, A2, W, bstart, L, size, vm0, order, is_cand, xg, V, Lam, dg, C, Cs,
-    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out,
+    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out, tight,
 ):  # fmt: skip
     """One accepted step (module docstring): x from y and the interface forces F (nf, c) in
     the column order of A2 ((G, m, 6 size): each group's stress rows, transposed), the
@@ -303,12 +304,15 @@ def record_step(
                 block_norms(x, xg[g], W, bstart, Dg)
                 slack = _dot(Lam[g], Dg)
                 if V[g] + slack <= thr:  # (1), group maxima
-                    # only the distance to x_r flagged it: its exact distance to x_r
+                    # only the distance to x_r flagged it: its exact distance to x_r, unless
+                    # d_g is exact already (x_r and x_g unchanged since it was)
                     st[ST_SPURIOUS] += 1.0
-                    block_norms(xr, xg[g], W, bstart, Dg)
-                    for b in range(D.size):
-                        dg[g, b] = Dg[b]
-                    C[g] = V[g] + _dot(Lam[g], Dg)
+                    if not tight[g]:
+                        block_norms(xr, xg[g], W, bstart, Dg)
+                        for b in range(D.size):
+                            dg[g, b] = Dg[b]
+                        C[g] = V[g] + _dot(Lam[g], Dg)
+                        tight[g] = 1
                     continue
                 e0, e1 = g * size, min((g + 1) * size, k)
                 hit = False
@@ -318,6 +322,7 @@ def record_step(
                         continue
                     if vm0[e] + slack <= thr:
                         break  # this and every further element: vm_e(x_g) + L_e . Dg <= thr
+                    cnt[CNT_ELEMENT_CHECKS] += 1
                     if vm0[e] + _dot(L[e], Dg) > thr:
                         hit = True
                         break
@@ -347,6 +352,7 @@ def record_step(
                     xg[g, j] = x[j]
                 for b in range(D.size):
                     dg[g, b] = D[b]
+                tight[g] = 1
                 C[g] = V[g] + _dot(Lam[g], D)
                 groups_done += 1
             super_maxima(s_, sb, C, Lam, Cs, Lams)
@@ -358,6 +364,7 @@ def record_step(
             for g in range(n_groups):
                 for b in range(D.size):
                     dg[g, b] += D[b]
+                tight[g] = 0
                 C[g] = V[g] + _dot(Lam[g], dg[g])
             for s_ in range(n_super):
                 super_maxima(s_, sb, C, Lam, Cs, Lams)
@@ -438,8 +445,9 @@ def record_step(
     H_CNT,
     H_ISCAND,
     H_NZ,
+    H_TIGHT,
     H_SIZE_OF_HEADER,
-) = range(37)
+) = range(38)
 
 
 @njit
@@ -483,21 +491,61 @@ def record_packed(y, A2, L, Bc, fb, ib, t_rec, angle):
         fb[ib[H_ST] : ib[H_ST] + ST_SIZE],
         ib[ib[H_CNT] : ib[H_CNT] + CNT_SIZE],
         fb[ib[H_OUT] : ib[H_OUT] + 4],
+        ib[ib[H_TIGHT] : ib[H_TIGHT] + G],
     )
 
 
 @njit
-def record_packed_rhs(w_i, rhs_args, y, A2, L, Bc, fb, ib, t_rec, angle):
+def record_packed_rhs(w_i, pf, pi, y, A2, L, Bc, fb, ib, t_rec, angle):
     """``record_packed`` with the interface forces of the compiled model at y:
-    ``interface_kernel(w_i, y, *rhs_args, F)`` fills F with the forces on the pocket walls
-    (plus, minus) and the bore patches (``CompiledModel.rhs``'s ``interface_out``)."""
+    ``interface_packed(w_i, y, pf, pi, F)`` (``CompiledModel.packed_interface``) fills F
+    with the forces on the pocket walls (plus, minus) and the bore patches."""
     nf, c = ib[H_NF], ib[H_C]
     F = fb[ib[H_F] : ib[H_F] + nf * c].reshape((nf, c))
     for i in range(nf):
         for j in range(c):
             F[i, j] = 0.0
-    interface_kernel(w_i, y, *rhs_args, F)
+    interface_packed(w_i, y, pf, pi, F)
     record_packed(y, A2, L, Bc, fb, ib, t_rec, angle)
+
+
+@njit
+def record_batch(ts, t_offset, Y, count, pf, pi, A2, L, Bc, fb, ib, series, row0, track, x_max):
+    """``record_packed_rhs`` for the accepted states Y[:count] at the run's times ts[:count],
+    in their order (the same arithmetic as one call per step): the inner ring's speed from
+    ``compiled.inner_speed_of``, the cage angle y[6] of the compiled layout, t_rec = t +
+    t_offset; (t_rec, von Mises, max principal, opening, cage angle) into series[row0 + b];
+    the running maximum (track[0], its time track[1], x at it x_max) updated. A batch keeps
+    the bound's arrays in cache between the steps, which the integrator evicts between two
+    of its steps."""
+    o = ib[H_OUT]
+    ox = ib[H_X]
+    m = ib[H_M]
+    for b in range(count):
+        y = Y[b]
+        t_rec = ts[b] + t_offset
+        angle = y[6]
+        record_packed_rhs(inner_speed_of(ts[b], pf, pi), pf, pi, y, A2, L, Bc, fb, ib, t_rec, angle)
+        r = row0 + b
+        series[r, 0] = t_rec
+        series[r, 1] = fb[o]
+        series[r, 2] = fb[o + 1]
+        series[r, 3] = fb[o + 2]
+        series[r, 4] = angle
+        if fb[o] > track[0]:
+            track[0], track[1] = fb[o], t_rec
+            for j in range(m):
+                x_max[j] = fb[ox + j]
+
+
+def rounded_up_float32(a: np.ndarray) -> np.ndarray:
+    """a in float32, every entry rounded up (>= a): the bound's norms in half the memory,
+    still upper bounds (the flagged groups' element checks read one row per element)."""
+    a = np.asarray(a, dtype=float)
+    b = np.ascontiguousarray(a, dtype=np.float32)
+    low = b.astype(float) < a
+    b[low] = np.nextafter(b[low], np.float32(np.inf))
+    return b
 
 
 def spectral_block_norms(A: np.ndarray, bstart: np.ndarray) -> np.ndarray:
@@ -649,7 +697,7 @@ class StepEvaluator:
         self.A2 = np.ascontiguousarray(padded.reshape(G, S * 6, m).transpose(0, 2, 1))
         del padded
         nb = self.bstart.size - 1
-        self.L = np.ascontiguousarray(self._L[perm])
+        self.L = rounded_up_float32(self._L[perm])
         self.vm0 = vm_all[perm].copy()
         self.order = np.arange(k, dtype=np.int64)  # each group by decreasing vm0
         self.is_cand = np.zeros(k, dtype=np.int64)  # 0/1
@@ -658,6 +706,7 @@ class StepEvaluator:
         self.xg = np.tile(x, (G, 1))
         self.xr = x.copy()
         self.dg = np.zeros((G, nb))
+        self.tight = np.ones(G, dtype=np.int64)  # 1: dg[g] is the exact |W (x_r - x_g)|
         self.V = np.zeros(G)
         self.Lam = np.zeros((G, nb))
         for g in range(G):
@@ -707,6 +756,7 @@ class StepEvaluator:
         (H_CNT, "cnt"),
         (H_ISCAND, "is_cand"),
         (H_NZ, "nz"),
+        (H_TIGHT, "tight"),
     )
 
     def _pack(self, G: int, n_super: int, nb: int) -> None:
@@ -751,11 +801,11 @@ class StepEvaluator:
         record_packed(y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle)
         return self.out
 
-    def step_rhs(self, w_i, rhs_args, y, t_rec: float, angle: float) -> np.ndarray:
-        """``record_packed_rhs``: the forces from the compiled model's interface kernel at y."""
-        record_packed_rhs(
-            w_i, rhs_args, y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle
-        )
+    def step_rhs(self, w_i, packed, y, t_rec: float, angle: float) -> np.ndarray:
+        """``record_packed_rhs``: the forces from the compiled model's interface kernel at y
+        (``packed``: ``CompiledModel.packed_interface``)."""
+        pf, pi = packed
+        record_packed_rhs(w_i, pf, pi, y, self.A2, self.L, self.Bc, self.fb, self.ib, t_rec, angle)
         return self.out
 
     @property
