@@ -177,6 +177,7 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     record = exact >= np.maximum.accumulate(np.r_[-np.inf, exact[:-1]])
     assert np.allclose(st.von_mises_pa[record], exact[record], rtol=1e-9, atol=0)
     assert rec.off_front_maxima > 0  # the max lay off this front: the bound caught it
+    assert rec._count("CNT_PATH_CLEARED") > 0  # the path bound (3) cleared groups here
     # every element a candidate (no bound): the series of all three measures is the dense
     # one at every step (von Mises, max principal in closed form, signed opening)
     from workbench.dynamics.root_stress import crack_normal_of, max_principal

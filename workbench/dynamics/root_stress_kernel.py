@@ -31,6 +31,18 @@ form). At every accepted integrator step ``record_step`` evaluates
   (1) exceeds the level the whole group is evaluated exactly and re-anchored at x (its
   bound is then tight again). x_r moves to x when groups are flagged by (2) alone too
   often; d_g then grows by D (triangle inequality) until the group's next exact distance;
+* before that exact distance, a group that (2) flags is tried by its path bound: with the
+  path lengths Pi_b(n) = sum over the steps i <= n of |W_b (x_i - x_i-1)_b| (zeroed every
+  PATH_STEPS steps, each E_g taking the path so far) and its last exact distance at step c,
+  |W_b (x_n - x_g)_b| <= |W_b (x_c - x_g)_b| + Pi_b(n) - Pi_b(c), so
+
+      max_(e in g) vm_e(x_n) <= M_g + Lambda_g . (Pi(n) - Pi(c)) = V_g + E_g + Lambda_g . Pi(n)   (3)
+
+  with M_g the largest bound (1) of the group's elements at step c (V_g + Lambda_g . Dg,
+  or the element by element maximum when (1) cleared them one by one; E_g = M_g - V_g -
+  Lambda_g . Pi(c), E_g = -Lambda_g . Pi(c) when the group is anchored at x_c). A group
+  flagged at consecutive steps is then cleared by one product instead of an exact
+  distance; (3) has a relative margin _PATH_ROUND against the rounding of Pi and E_g;
 * the products skip the zero entries of x (the walls without contact: on average 59 of
   the 74 interface nodes at a step of the N1013 1.5 mm run), with each group's and the
   candidates' stress rows stored transposed;
@@ -75,8 +87,9 @@ njit_sum = njit_options(fastmath={"reassoc", "contract"})
     ST_HAS_LAST,  # 1 once a step was recorded
     ST_LAST_T,  # time and cage angle of the last step
     ST_LAST_ANGLE,
+    ST_PATH_N,  # steps since the path lengths Pi were last set to zero
     ST_SIZE,
-) = range(15)
+) = range(16)
 # indices of the counters ``cnt``
 (
     CNT_GROUP_EVALUATIONS,
@@ -86,8 +99,13 @@ njit_sum = njit_options(fastmath={"reassoc", "contract"})
     CNT_SUPER_FLAGGED,
     CNT_FLAGGED,
     CNT_ELEMENT_CHECKS,  # elements of flagged groups checked by (1) one by one
+    CNT_PATH_CLEARED,  # groups (2) flagged and the path bound (3) cleared
     CNT_SIZE,
-) = range(8)
+) = range(9)
+# the path lengths of bound (3) are set to zero every PATH_STEPS steps (their rounding
+# stays ~1e-13 relative); _PATH_ROUND: relative margin of (3) against that rounding
+PATH_STEPS = 4096
+_PATH_ROUND = 1e-9
 # relative margin of the bound test against rounding of the products
 _ROUND = 1e-12
 # a step whose turned angle lies this close [rad] to a revolution boundary k 2 pi is
@@ -243,7 +261,8 @@ def _level_of_step(vm_c, st):
 @njit
 def record_step(
     y, q0, w_index, F, A2, W, bstart, L, size, vm0, order, is_cand, xg, V, Lam, dg, C, Cs,
-    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out, tight,
+    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out, tight, E, Pi,
+    x_prev,
 ):  # fmt: skip
     """One accepted step (module docstring): x from y and the interface forces F (nf, c) in
     the column order of A2 ((G, m, 6 size): each group's stress rows, transposed), the
@@ -290,6 +309,21 @@ def record_step(
     vm_rec = vm_c
     groups_done = 0
     if n_groups > 0:
+        # the path lengths since their last zero (bound (3)); zeroed every PATH_STEPS steps,
+        # each group's E_g taking the path so far (E_g + Lambda_g . Pi is unchanged)
+        block_norms(x, x_prev, W, bstart, Dg)
+        for b in range(Dg.size):
+            Pi[b] += Dg[b]
+        for j in range(x.size):
+            x_prev[j] = x[j]
+        st[ST_PATH_N] += 1.0
+        if st[ST_PATH_N] >= PATH_STEPS:
+            for g in range(n_groups):
+                if E[g] < math.inf:
+                    E[g] += _dot(Lam[g], Pi)
+            for b in range(Pi.size):
+                Pi[b] = 0.0
+            st[ST_PATH_N] = 0.0
         block_norms(x, xr, W, bstart, D)
         n_super = Cs.size
         sb = (n_groups + n_super - 1) // n_super
@@ -300,9 +334,14 @@ def record_step(
             for g in range(s_ * sb, min((s_ + 1) * sb, n_groups)):
                 if C[g] + _dot(Lam[g], D) <= thr:  # (2)
                     continue
+                lp = _dot(Lam[g], Pi)
+                if V[g] + E[g] + lp + _PATH_ROUND * (abs(E[g]) + lp + abs(thr)) <= thr:  # (3)
+                    cnt[CNT_PATH_CLEARED] += 1
+                    continue
                 cnt[CNT_FLAGGED] += 1
                 block_norms(x, xg[g], W, bstart, Dg)
                 slack = _dot(Lam[g], Dg)
+                E[g] = slack - lp
                 if V[g] + slack <= thr:  # (1), group maxima
                     # only the distance to x_r flagged it: its exact distance to x_r, unless
                     # d_g is exact already (x_r and x_g unchanged since it was)
@@ -316,17 +355,26 @@ def record_step(
                     continue
                 e0, e1 = g * size, min((g + 1) * size, k)
                 hit = False
+                mx = -math.inf  # max_e of vm_e(x_g) + L_e . Dg over the group's elements
                 for i in range(e0, e1):  # (1), per element, by decreasing vm_e(x_g)
                     e = order[i]
                     if is_cand[e]:
                         continue
                     if vm0[e] + slack <= thr:
-                        break  # this and every further element: vm_e(x_g) + L_e . Dg <= thr
+                        # this and every further element: vm_e(x_g) + L_e . Dg <= thr
+                        mx = max(mx, vm0[e] + slack)
+                        break
                     cnt[CNT_ELEMENT_CHECKS] += 1
-                    if vm0[e] + _dot(L[e], Dg) > thr:
+                    b_e = vm0[e] + _dot(L[e], Dg)
+                    if b_e > thr:
                         hit = True
                         break
+                    mx = max(mx, b_e)
                 if not hit:
+                    # cleared element by element: the path bound (3) starts from their
+                    # largest bound, not from V_g + slack
+                    if mx > -math.inf:
+                        E[g] = mx - V[g] - lp
                     continue
                 # evaluate the group exactly and re-anchor it at x
                 sparse_matvec_t(A2[g], nz, nnz, x, sbuf, 6 * (e1 - e0))
@@ -353,6 +401,7 @@ def record_step(
                 for b in range(D.size):
                     dg[g, b] = D[b]
                 tight[g] = 1
+                E[g] = -lp  # anchored at x: |W (x_n - x_g)| <= Pi(n) - Pi(now)
                 C[g] = V[g] + _dot(Lam[g], D)
                 groups_done += 1
             super_maxima(s_, sb, C, Lam, Cs, Lams)
@@ -397,6 +446,7 @@ def record_step(
         sort_group(g_old, size, vm0, order)
         for g in (g_old, g_new):
             group_maxima(g, size, vm0, L, is_cand, V, Lam)
+            E[g] = math.inf  # Lambda_g changed: no path bound until its next exact distance
             C[g] = V[g] + _dot(Lam[g], dg[g])
             super_maxima(g // sb, sb, C, Lam, Cs, Lams)
     if fold:
@@ -446,8 +496,11 @@ def record_step(
     H_ISCAND,
     H_NZ,
     H_TIGHT,
+    H_E,
+    H_PI,
+    H_XPREV,
     H_SIZE_OF_HEADER,
-) = range(38)
+) = range(41)
 
 
 @njit
@@ -492,6 +545,9 @@ def record_packed(y, A2, L, Bc, fb, ib, t_rec, angle):
         ib[ib[H_CNT] : ib[H_CNT] + CNT_SIZE],
         fb[ib[H_OUT] : ib[H_OUT] + 4],
         ib[ib[H_TIGHT] : ib[H_TIGHT] + G],
+        fb[ib[H_E] : ib[H_E] + G],
+        fb[ib[H_PI] : ib[H_PI] + nb],
+        fb[ib[H_XPREV] : ib[H_XPREV] + m],
     )
 
 
@@ -588,7 +644,9 @@ class StepEvaluator:
     None for F = the (r, 3) ``interface_forces`` of the model; pool: (k,) bool, the elements
     the first candidates are chosen among; n_candidates: elements evaluated at every step
     (all of them, and no bound, when k <= n_candidates). Bound: groups of ``group_size``
-    elements (sorted by von Mises at the first step), ``groups_per_super`` groups per
+    elements (sorted by von Mises at the first step; 256: with the path bound (3) fewer,
+    larger groups cost less than 64, 1.5 mm and 0.5 mm meshes, docs/performance.md),
+    ``groups_per_super`` groups per
     superblock of bound (2), each mode its own block of x and the forces in blocks of
     ``force_block`` rows; x_r moves after ``reset_after`` spurious flags (default: the
     number of groups, the cost of a move in group distances).
@@ -605,7 +663,7 @@ class StepEvaluator:
         pool: np.ndarray,
         n_candidates: int,
         force_rows: np.ndarray | None = None,
-        group_size: int = 64,
+        group_size: int = 256,
         groups_per_super: int = 8,
         force_block: int = 1,
         reset_after: int | None = None,
@@ -707,6 +765,11 @@ class StepEvaluator:
         self.xr = x.copy()
         self.dg = np.zeros((G, nb))
         self.tight = np.ones(G, dtype=np.int64)  # 1: dg[g] is the exact |W (x_r - x_g)|
+        # path bound (3): Pi_b = sum over the steps of |W_b (x_n - x_n-1)_b|, and per group
+        # E_g = Lambda_g . (|W (x_c - x_g)| - Pi(c)) at its last exact distance (step c)
+        self.E = np.zeros(G)  # every group is anchored at x, where Pi = 0
+        self.Pi = np.zeros(nb)
+        self.x_prev = x.copy()
         self.V = np.zeros(G)
         self.Lam = np.zeros((G, nb))
         for g in range(G):
@@ -748,6 +811,9 @@ class StepEvaluator:
         (H_ST, "st"),
         (H_OUT, "out"),
         (H_F, "F"),
+        (H_E, "E"),
+        (H_PI, "Pi"),
+        (H_XPREV, "x_prev"),
     )
     _INT_VIEWS = (
         (H_BSTART, "bstart"),
