@@ -119,11 +119,9 @@ def _dense_root_vm(model_np, reduced, t, y):
     return float(von_mises(sig).max()), sig
 
 
-def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
-    # a real integration (synthetic Z-pocket cage, Craig-Bampton, 0.3 ms) with the compiled
-    # model: the recorder (forces from the compiled kernel at each accepted state, 3
-    # candidates among a front of the coolest elements) against the evaluation of every
-    # root element at every step with the numpy model's forces (use_compiled = False)
+def _synthetic_run(t_end):
+    """(cfg, reduced, model, accepted states (t, y)) of an integration over [0, t_end] of the
+    N1013 preset with a synthetic Z-pocket cage (Craig-Bampton, 10 modes), compiled model."""
     from workbench.dynamics.integrate import integrate
     from workbench.dynamics.simulate import build_model
     from workbench.dynamics.start import flexible_start
@@ -133,23 +131,30 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     opts = ReductionOptions(n_modes=8, n_guide_patches=8)
     red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
     model = build_model(cfg, red)
-    assert model.compiled is not None
     y0, _ = model.quasi_static_state(cage_on_film=True)
     y0 = flexible_start(model, 0.0, y0)
-    k = len(red.root_element_ids)
     states = []
-
-    def keep(t, y):
-        states.append((t, np.array(y)))
-
     integrate(
         model,
         y0,
-        (0.0, 3e-4),
+        (0.0, t_end),
         rtol=cfg.dynamics.rtol,
         atol=model.atol_from_options(cfg.dynamics),
-        on_step=keep,
+        on_step=lambda t, y: states.append((t, np.array(y))),
     )
+    return cfg, red, model, states
+
+
+def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
+    # a real integration (synthetic Z-pocket cage, Craig-Bampton, 0.3 ms) with the compiled
+    # model: the recorder (forces from the compiled kernel at each accepted state, 3
+    # candidates among a front of the coolest elements) against the evaluation of every
+    # root element at every step with the numpy model's forces (use_compiled = False)
+    from workbench.dynamics.simulate import build_model
+
+    cfg, red, model, states = _synthetic_run(3e-4)
+    assert model.compiled is not None
+    k = len(red.root_element_ids)
     model_np = build_model(cfg, red)
     model_np.use_compiled = False
     model_np.refresh()
@@ -202,26 +207,8 @@ def test_batched_recording_gives_the_one_call_per_step_values_bit_for_bit(monkey
     # the recorder keeps accepted states for one compiled call per BATCH_STEPS steps; with
     # a batch of one it makes one call per step: the two must record the same numbers
     import workbench.dynamics.root_stress as rs
-    from workbench.dynamics.integrate import integrate
-    from workbench.dynamics.simulate import build_model
-    from workbench.dynamics.start import flexible_start
 
-    cfg = n1013()
-    mesh = synthetic_cage(n_pockets=cfg.bearing.n_rollers)
-    opts = ReductionOptions(n_modes=8, n_guide_patches=8)
-    red = reduce_cage(mesh, FEModel(mesh, cfg.cage_material), opts).select(count=10)
-    model = build_model(cfg, red)
-    y0, _ = model.quasi_static_state(cage_on_film=True)
-    y0 = flexible_start(model, 0.0, y0)
-    states = []
-    integrate(
-        model,
-        y0,
-        (0.0, 2e-4),
-        rtol=cfg.dynamics.rtol,
-        atol=model.atol_from_options(cfg.dynamics),
-        on_step=lambda t, y: states.append((t, np.array(y))),
-    )
+    _, red, model, states = _synthetic_run(2e-4)
     assert len(states) > 3 * rs.BATCH_STEPS  # several full batches and a partial one
 
     def record(batch):
