@@ -394,6 +394,7 @@ class RootStressRecorder:
             self._pending = k + 1
             self.wall_s += time.perf_counter() - start
             return
+        self._flush(timed=False)  # waiting states first: the series stays in step order
         angle = float(y[self._th])
         t_rec = t + self.t_offset
         if self._fast is not None:
