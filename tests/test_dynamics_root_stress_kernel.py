@@ -228,3 +228,21 @@ def test_batched_recording_gives_the_one_call_per_step_values_bit_for_bit(monkey
     assert np.array_equal(one.tensor_at_max, many.tensor_at_max)
     assert one.group_evaluations == many.group_evaluations > 0
     assert a.time_s[0] == pytest.approx(states[0][0] + 1e-3)
+
+
+def test_a_step_off_the_batched_path_keeps_the_series_in_step_order():
+    # states waiting for their batch are recorded before a step that takes the per-call
+    # path (here: the compiled forces switched off for one step)
+    _, red, model, states = _synthetic_run(1e-4)
+    rec = RootStressRecorder(model, red, n_candidates=3, group_size=8)
+    for t, y in states[:10]:
+        rec(t, y)
+    assert rec._pending > 0
+    rec._use_compiled = False
+    rec(*states[10])
+    rec._use_compiled = True
+    for t, y in states[11:20]:
+        rec(t, y)
+    st = rec.steps()
+    assert np.all(np.diff(st.time_s) > 0)
+    assert st.samples == len({t for t, _ in states[:20]})
