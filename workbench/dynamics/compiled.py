@@ -211,54 +211,58 @@ def modal_norm(y, n):
 
 
 @njit_inline
+def wall_force(r, wj, nx, ny, tx, ty, vbx, vby, swrel, y, m_, n, modal, reach, K, c, use_f, P):  # fmt: skip
+    """Contact force of a roller on one pocket wall (cage frame, on the roller): (fx, fy, T).
+
+    r: the rigid approach h - (p_b . n - offset); wj (2, n): the wall node's modes; n, t: the
+    wall's normal into the pocket and its radial direction; vbx, vby: the roller centre's
+    velocity in the cage frame; swrel: -+(w - w_c) h (plus wall -, minus wall +); reach: the
+    largest elastic approach the modes can give, ||phi . n||_2 ||q||_2 (Cauchy-Schwarz).
+
+    A wall whose rigid gap exceeds its reach carries no force (the normal law is exactly 0
+    for a non-positive approach), so its modal sums are skipped without changing a bit of
+    the result (the factor 1 + 1e-10 covers the round-off of the sum); a wall the bound does
+    not clear has u_n summed, and the rates' sums only when it is in contact.
+    """
+    un = dun = dut = 0.0
+    if modal and r + reach * (1.0 + 1e-10) > 0.0:
+        for k in range(n):
+            un += (wj[0, k] * nx + wj[1, k] * ny) * y[7 + k]
+    if not r + un > 0.0:
+        return 0.0, 0.0, 0.0
+    if modal:
+        for k in range(n):
+            dqk = y[m_ + 7 + k]
+            dun += (wj[0, k] * nx + wj[1, k] * ny) * dqk
+            dut += (wj[0, k] * tx + wj[1, k] * ty) * dqk
+    Q = normal(r + un, -(vbx * nx + vby * ny) + dun, K, c, P)
+    uw = (vbx * tx + vby * ty) + swrel
+    T = friction(uw - dut, 0.5 * (uw + dut), P) * Q if use_f else 0.0
+    return Q * nx - T * tx, Q * ny - T * ty, T
+
+
+@njit_inline
 def pocket_wall_forces(j, pbx, pby, vbx, vby, wrel, y, m_, n, modal, qn, wn, wt, wo, wp, wm, wb, K4, c4, P):  # fmt: skip
     """Contact forces of roller j on its pocket's two walls (cage frame, on the roller).
 
     pbx, pby / vbx, vby: the roller centre's position / velocity in the cage frame; wrel =
-    (w - w_c) h. Returns (f2x, f2y, f3x, f3y, T2, T3): plus wall, minus wall, their traction.
-
-    A wall whose rigid gap exceeds the largest elastic approach its modes can give,
-    |u_n| = |sum_k (phi_k . n) q_k| <= ||phi . n||_2 ||q||_2 (Cauchy-Schwarz; ``wb`` holds
-    ||phi . n||_2 per pocket and wall, ``qn`` = ||q||_2), carries no force: its normal law is
-    exactly 0 for a non-positive approach, so the modal sums are skipped without changing a bit
-    of the result (the factor 1 + 1e-10 covers the round-off of the sum); a wall the bound
-    does not clear has u_n summed, and the rates' sums only when it is in contact.
+    (w - w_c) h; qn = ||q||_2, wb: ||phi . n||_2 per pocket and wall (``wall_force``).
+    Returns (f2x, f2y, f3x, f3y, T2, T3): plus wall, minus wall, their traction.
     """
     h = P[H]
+    use_f = P[TRAC] == 1.0 and P[PFRIC] == 1.0
     n2x, n2y, t2x, t2y = wn[0, j, 0], wn[0, j, 1], wt[0, j, 0], wt[0, j, 1]
     n3x, n3y, t3x, t3y = wn[1, j, 0], wn[1, j, 1], wt[1, j, 0], wt[1, j, 1]
-    use_f = P[TRAC] == 1.0 and P[PFRIC] == 1.0
     r2 = h - (pbx * n2x + pby * n2y - wo[0, j])
     r3 = h - (pbx * n3x + pby * n3y - wo[1, j])
-    f2x = f2y = f3x = f3y = T2 = T3 = 0.0
-    unp = dunp = dutp = 0.0
-    if modal and r2 + wb[j, 0] * qn * (1.0 + 1e-10) > 0.0:
-        for k in range(n):
-            unp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * y[7 + k]
-    if r2 + unp > 0.0:  # in contact (the rates only then: no force otherwise)
-        if modal:
-            for k in range(n):
-                dqk = y[m_ + 7 + k]
-                dunp += (wp[j, 0, k] * n2x + wp[j, 1, k] * n2y) * dqk
-                dutp += (wp[j, 0, k] * t2x + wp[j, 1, k] * t2y) * dqk
-        Q2 = normal(r2 + unp, -(vbx * n2x + vby * n2y) + dunp, K4[2], c4[2], P)
-        uw2 = (vbx * t2x + vby * t2y) - wrel
-        T2 = friction(uw2 - dutp, 0.5 * (uw2 + dutp), P) * Q2 if use_f else 0.0
-        f2x, f2y = Q2 * n2x - T2 * t2x, Q2 * n2y - T2 * t2y
-    unm = dunm = dutm = 0.0
-    if modal and r3 + wb[j, 1] * qn * (1.0 + 1e-10) > 0.0:
-        for k in range(n):
-            unm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * y[7 + k]
-    if r3 + unm > 0.0:
-        if modal:
-            for k in range(n):
-                dqk = y[m_ + 7 + k]
-                dunm += (wm[j, 0, k] * n3x + wm[j, 1, k] * n3y) * dqk
-                dutm += (wm[j, 0, k] * t3x + wm[j, 1, k] * t3y) * dqk
-        Q3 = normal(r3 + unm, -(vbx * n3x + vby * n3y) + dunm, K4[3], c4[3], P)
-        uw3 = (vbx * t3x + vby * t3y) + wrel
-        T3 = friction(uw3 - dutm, 0.5 * (uw3 + dutm), P) * Q3 if use_f else 0.0
-        f3x, f3y = Q3 * n3x - T3 * t3x, Q3 * n3y - T3 * t3y
+    f2x, f2y, T2 = wall_force(
+        r2, wp[j], n2x, n2y, t2x, t2y, vbx, vby, -wrel, y, m_, n, modal, wb[j, 0] * qn,
+        K4[2], c4[2], use_f, P,
+    )  # fmt: skip
+    f3x, f3y, T3 = wall_force(
+        r3, wm[j], n3x, n3y, t3x, t3y, vbx, vby, wrel, y, m_, n, modal, wb[j, 1] * qn,
+        K4[3], c4[3], use_f, P,
+    )  # fmt: skip
     return f2x, f2y, f3x, f3y, T2, T3
 
 
@@ -377,7 +381,7 @@ def interface_kernel(w_i, y, P, K4, c4, wn, wt, wo, wp, wm, wb, ga, Z, n, frozen
 
 
 def pack_interface(
-    d: dict, Z: int, n: int, frozen: bool, inner_speed: float = 0.0, ramp_s: float = 0.0
+    d: dict, Z: int, n: int, frozen: bool, inner_speed: float, ramp_s: float
 ) -> tuple[np.ndarray, np.ndarray]:
     """(pf, pi): ``interface_kernel``'s arrays of ``pack_parameters`` in one float buffer
     and their offsets (a numba call costs ~0.1 us per argument to dispatch, and a tuple of
@@ -680,7 +684,6 @@ class CompiledModel:
         )
         self._scale = m.atol_vector() * 1e3
         self._fw = np.zeros((2 * m.n_rollers + d["ga"].size, 2))
-        self._dy = np.empty(m.layout.size)
         self._rhs, self._jac = kernels()
 
     @staticmethod
@@ -707,8 +710,7 @@ class CompiledModel:
     def interface_forces(self, t, y) -> np.ndarray:
         """(r, 3) interface forces [N] of state y, cage frame, in ``interface_names`` order."""
         cage, Z = self.model.cage, self.model.n_rollers
-        self.rhs(t, y, out=self._dy)
-        fw = self._fw
+        fw = self.interface_array(t, y, out=self._fw)
         return cage.interface_forces(
             fw[:Z], fw[Z : 2 * Z], fw[2 * Z :] if cage.n_guide_patches else None
         )

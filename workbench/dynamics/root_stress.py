@@ -285,8 +285,6 @@ class RootStressRecorder:
                 force_rows=rows,
                 **bound_options,
             )
-            if self._use_compiled:
-                self._dy = np.empty(lay.size)
 
     @property
     def front(self) -> np.ndarray | None:
@@ -364,7 +362,7 @@ class RootStressRecorder:
         comp = self.model.compiled if self._use_compiled else None
         if comp is not None:
             if not ev.ready:
-                comp.rhs(t, y, out=self._dy, interface_out=ev.F)
+                comp.interface_array(t, y, out=ev.F)
                 ev.start(ev.x_of(y, ev.F))
                 out = ev.step_rhs(self.model.inner_omega(t), comp.packed_interface, y, t_rec, angle)
                 ev.cnt[rk.CNT_GROUP_EVALUATIONS] = ev.cnt[rk.CNT_STEPS_WITH_GROUPS] = 0
