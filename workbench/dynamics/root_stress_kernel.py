@@ -7,9 +7,10 @@ seminorm vm_e(x) = |A_e x| with A_e = M B_e (M the square root of the von Mises 
 form). At every accepted integrator step ``record_step`` evaluates
 
 * the interface forces of the state: with the compiled model, ``compiled.interface_kernel``
-  (``interface_packed``) at the accepted state itself (the pocket-wall and bore-patch forces of ``rhs_kernel``'s
-  work array ``fw`` by the same functions, without the rest of the right-hand side; x is
-  built from ``fw`` directly, B's columns being permuted into ``fw``'s order);
+  (``interface_packed``) at the accepted state itself (the pocket-wall and bore-patch
+  forces of ``rhs_kernel``'s work array ``fw`` by the same functions, without the rest of
+  the right-hand side; x is built from ``fw`` directly, B's columns being permuted into
+  ``fw``'s order);
 * sigma_e exactly on a few candidate elements (the hottest);
 * a rigorous bound for every other element, in groups of elements that each keep their own
   anchor state x_g (the state of the group's last exact evaluation) and its group maxima
@@ -261,8 +262,7 @@ def _level_of_step(vm_c, st):
 @njit
 def record_step(
     y, q0, w_index, F, A2, W, bstart, L, size, vm0, order, is_cand, xg, V, Lam, dg, C, Cs,
-    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out, tight, E, Pi,
-    x_prev,
+    Lams, xr, cand, Bc, x, nz, D, Dg, sbuf, normal, has_normal, st, cnt, out, E, Pi, x_prev,
 ):  # fmt: skip
     """One accepted step (module docstring): x from y and the interface forces F (nf, c) in
     the column order of A2 ((G, m, 6 size): each group's stress rows, transposed), the
@@ -343,15 +343,12 @@ def record_step(
                 slack = _dot(Lam[g], Dg)
                 E[g] = slack - lp
                 if V[g] + slack <= thr:  # (1), group maxima
-                    # only the distance to x_r flagged it: its exact distance to x_r, unless
-                    # d_g is exact already (x_r and x_g unchanged since it was)
+                    # only the distance to x_r flagged it: its exact distance to x_r
                     st[ST_SPURIOUS] += 1.0
-                    if not tight[g]:
-                        block_norms(xr, xg[g], W, bstart, Dg)
-                        for b in range(D.size):
-                            dg[g, b] = Dg[b]
-                        C[g] = V[g] + _dot(Lam[g], Dg)
-                        tight[g] = 1
+                    block_norms(xr, xg[g], W, bstart, Dg)
+                    for b in range(D.size):
+                        dg[g, b] = Dg[b]
+                    C[g] = V[g] + _dot(Lam[g], Dg)
                     continue
                 e0, e1 = g * size, min((g + 1) * size, k)
                 hit = False
@@ -400,7 +397,6 @@ def record_step(
                     xg[g, j] = x[j]
                 for b in range(D.size):
                     dg[g, b] = D[b]
-                tight[g] = 1
                 E[g] = -lp  # anchored at x: |W (x_n - x_g)| <= Pi(n) - Pi(now)
                 C[g] = V[g] + _dot(Lam[g], D)
                 groups_done += 1
@@ -413,7 +409,6 @@ def record_step(
             for g in range(n_groups):
                 for b in range(D.size):
                     dg[g, b] += D[b]
-                tight[g] = 0
                 C[g] = V[g] + _dot(Lam[g], dg[g])
             for s_ in range(n_super):
                 super_maxima(s_, sb, C, Lam, Cs, Lams)
@@ -495,12 +490,11 @@ def record_step(
     H_CNT,
     H_ISCAND,
     H_NZ,
-    H_TIGHT,
     H_E,
     H_PI,
     H_XPREV,
     H_SIZE_OF_HEADER,
-) = range(41)
+) = range(40)
 
 
 @njit
@@ -544,7 +538,6 @@ def record_packed(y, A2, L, Bc, fb, ib, t_rec, angle):
         fb[ib[H_ST] : ib[H_ST] + ST_SIZE],
         ib[ib[H_CNT] : ib[H_CNT] + CNT_SIZE],
         fb[ib[H_OUT] : ib[H_OUT] + 4],
-        ib[ib[H_TIGHT] : ib[H_TIGHT] + G],
         fb[ib[H_E] : ib[H_E] + G],
         fb[ib[H_PI] : ib[H_PI] + nb],
         fb[ib[H_XPREV] : ib[H_XPREV] + m],
@@ -764,7 +757,6 @@ class StepEvaluator:
         self.xg = np.tile(x, (G, 1))
         self.xr = x.copy()
         self.dg = np.zeros((G, nb))
-        self.tight = np.ones(G, dtype=np.int64)  # 1: dg[g] is the exact |W (x_r - x_g)|
         # path bound (3): Pi_b = sum over the steps of |W_b (x_n - x_n-1)_b|, and per group
         # E_g = Lambda_g . (|W (x_c - x_g)| - Pi(c)) at its last exact distance (step c)
         self.E = np.zeros(G)  # every group is anchored at x, where Pi = 0
@@ -822,7 +814,6 @@ class StepEvaluator:
         (H_CNT, "cnt"),
         (H_ISCAND, "is_cand"),
         (H_NZ, "nz"),
-        (H_TIGHT, "tight"),
     )
 
     def _pack(self, G: int, n_super: int, nb: int) -> None:
