@@ -84,7 +84,13 @@ def missing_render_libraries() -> list[str]:
 
 
 def check_render_libraries() -> None:
-    """Raise ``RenderUnavailable`` with a one-line message naming what is missing, before VTK is called."""
+    """Raise ``RenderUnavailable`` with a one-line message naming what is missing or what broke,
+    before VTK is called in this process.
+
+    Two checks: the libraries are found (a cheap look-up), and one tiny off-screen image renders in
+    a child process (``probe_render``). The second catches what the first cannot: a library in the
+    loader cache that cannot be loaded or initialised (a broken driver, a wrong architecture), where
+    VTK's render would kill the study with a segmentation fault and nothing on stderr."""
     missing = missing_render_libraries()
     if missing:
         raise RenderUnavailable(
@@ -92,6 +98,74 @@ def check_render_libraries() -> None:
             f" install them (Debian/Ubuntu: apt-get install {APT_PACKAGES}) or set"
             " study.render = false"
         )
+    failure = probe_render()
+    if failure is None:
+        os.environ[PROBE_PASSED_ENV] = (
+            "1"  # the study's workers, started after, need not probe again
+        )
+    else:
+        raise RenderUnavailable(
+            f"off-screen rendering fails on this machine: a test render in a child process {failure}"
+            f" (a system library is present but broken; reinstall {APT_PACKAGES}) or set"
+            " study.render = false"
+        )
+
+
+# The child's script: the smallest render through the same path as the nephograms (PyVista off
+# screen, one screenshot). Run with ``sys.executable -c``.
+PROBE_SCRIPT = (
+    "import os; os.environ.setdefault('PYVISTA_OFF_SCREEN', 'true')\n"
+    "import pyvista as pv\n"
+    "pl = pv.Plotter(off_screen=True, window_size=(32, 32))\n"
+    "pl.add_mesh(pv.Cube())\n"
+    "img = pl.screenshot(None, return_img=True)\n"
+    "pl.close()\n"
+    "assert img.shape[0] == 32, img.shape\n"
+)
+PROBE_TIMEOUT_S = 120.0
+PROBE_PASSED_ENV = (
+    "WORKBENCH_RENDER_PROBED"  # set by ``check_render_libraries`` for child processes
+)
+_probe_result: dict[str, str | None] = {}
+
+
+def probe_render(script: str | None = None, timeout_s: float = PROBE_TIMEOUT_S) -> str | None:
+    """Render one 32 x 32 image in a child process: None when it works, else what happened
+    ("was killed by signal SIGSEGV", "exited with 1: <last line of stderr>", "did not finish
+    within 120 s"). The answer for the default script is kept for the life of the process
+    (one probe per study, about a second)."""
+    import signal
+    import subprocess
+
+    key = script or PROBE_SCRIPT
+    if key in _probe_result:
+        return _probe_result[key]
+    if script is None and os.environ.get(PROBE_PASSED_ENV) == "1":
+        return None  # a study's parent process probed before starting this worker
+    try:
+        proc = subprocess.run(
+            [sys.executable, "-c", key],
+            capture_output=True,
+            text=True,
+            timeout=timeout_s,
+            env={**os.environ, "PYVISTA_OFF_SCREEN": "true"},
+        )
+    except subprocess.TimeoutExpired:
+        answer: str | None = f"did not finish within {timeout_s:g} s"
+    else:
+        if proc.returncode == 0:
+            answer = None
+        elif proc.returncode < 0:
+            try:
+                name = signal.Signals(-proc.returncode).name
+            except ValueError:
+                name = str(-proc.returncode)
+            answer = f"was killed by signal {name}"
+        else:
+            lines = [ln for ln in proc.stderr.strip().splitlines() if ln.strip()]
+            answer = f"exited with {proc.returncode}: {lines[-1] if lines else 'no message'}"
+    _probe_result[key] = answer
+    return answer
 
 
 def _pv():

@@ -88,6 +88,14 @@ def run_study(
         )
         + "\n",
     )
+    if study.settings.render and not all(
+        (out / "cases" / c.case_id / "result.json").is_file() for c in study.cases
+    ):
+        # before any work: a machine that cannot render off screen is refused here, not after
+        # the dynamics of the first case (or killed by a native crash inside VTK)
+        from workbench.study.render import check_render_libraries
+
+        check_render_libraries()
     if jobs is None:
         jobs = default_jobs(len(study.cases))
     in_process = jobs == 1 and not scheduler
