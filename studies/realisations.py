@@ -12,7 +12,9 @@ the realisations, and whether the paper's value lies inside it.
 Runs one study of N x (cases) cases (``workbench.study.variants``; stage caches shared with
 the paper studies: only the dynamics and the post stage are new) into
 ``DIR/<name>_realisations[_quick]/``, and writes ``realisations.json`` there.
-Cost: N times the study's dynamics.
+Cost: N times the study's dynamics. A study file does the same with ``study.realisations = N``
+(the range over the runs in its own table); this script adds the 5-95 % band and the paper's
+value against it.
 """
 
 from __future__ import annotations

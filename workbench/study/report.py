@@ -62,6 +62,19 @@ TABLE_COLUMNS = [
     ("paper_propagates", "paper propagates"),
     ("reason", "reason"),
 ]
+# the columns of a study with realisations (``study.realisations`` > 1), after the CI columns
+REALISATION_COLUMNS = [
+    ("realisations", "runs (realisations)"),
+    ("K_I_max_realisation_min_mpa_sqrt_m", "K_I,max over realisations: min"),
+    ("K_I_max_realisation_max_mpa_sqrt_m", "K_I,max over realisations: max"),
+    ("root_stress_realisation_min_mpa", "root stress over realisations: min (MPa)"),
+    ("root_stress_realisation_max_mpa", "root stress over realisations: max (MPa)"),
+]
+REALISATIONS_NOT_MEASURED = (
+    "spread over realisations not measured (study.realisations = 1): a run from a perturbed"
+    " start can land outside the CI over revolutions, which is one run's; set"
+    " study.realisations = N to run each case N times (docs/reliability.md)"
+)
 # the short table of the report (fits a 1280 px page)
 SHORT_COLUMNS = [
     ("case", "case"),
@@ -302,6 +315,12 @@ def _range_text(rng, digits: int = 3) -> str:
     return f"{rng[0]:.{digits}g}–{rng[1]:.{digits}g}"
 
 
+def _runs_text(sp: dict | None) -> str:
+    if not sp:
+        return NA
+    return f"{_range_text(sp.get('K_I_max_range_mpa_sqrt_m'))} (n={sp['finished']})"
+
+
 def headline_table(summary: dict) -> list[str]:
     """The printed summary of ``workbench study``: a header and one aligned row per case."""
     cases = summary.get("cases", [])
@@ -309,10 +328,12 @@ def headline_table(summary: dict) -> list[str]:
     worst = summary.get("worst_case")
     root_names = {h["root_stress_name"] for h in hs if h}
     root_head = (root_names.pop() if len(root_names) == 1 else "root stress") + " [CI] MPa"
+    with_runs = any(h and h.get("realisations") for h in hs)
     head = [
         "case",
         f"{HEADLINE_NAME} [95% CI] MPa√m",
         "per-rev range",
+        *(["range over runs"] if with_runs else []),
         "ΔK vs ΔK_th MPa√m",
         "σ_nom MPa",
         "paper σmax MPa (Δ)",
@@ -343,6 +364,7 @@ def headline_table(summary: dict) -> list[str]:
                 label,
                 _ci_text(h.get("K_I_max_mpa_sqrt_m"), h.get("K_I_max_ci95_mpa_sqrt_m")),
                 _range_text(h.get("K_I_max_revolution_range_mpa_sqrt_m")),
+                *([_runs_text(h.get("realisations"))] if with_runs else []),
                 dk_text,
                 NA if h.get("sigma_nominal_mpa") is None else f"{h['sigma_nominal_mpa']:.3g}",
                 paper,
@@ -379,6 +401,13 @@ def headline_table(summary: dict) -> list[str]:
             )
             + ")"
         )
+    if with_runs:
+        notes.append(
+            "range over runs: min–max of K_I,max over the case and its runs from perturbed "
+            "starts (study.realisations); the CI is over the revolutions of one run."
+        )
+    elif summary.get("realisations") == 1 and summary.get("chain") == "dynamic":
+        notes.append(REALISATIONS_NOT_MEASURED + ".")
     notes.append(
         "σ_nom: nominal stress at the crack site from K (the quantity the paper's σmax compares "
         "with); Δ = (σ_nom − paper) / paper. The root stress is the notch-root peak, not σmax."
@@ -445,10 +474,12 @@ def _rel_pct(ours, theirs):
     return 100.0 * (ours - theirs) / theirs
 
 
-def table_rows(cases, paper: dict, paper_key: str) -> list[dict]:
+def table_rows(cases, paper: dict, paper_key: str, spread: dict | None = None) -> list[dict]:
     """One row per case (failed ones too, with their reason), the paper's values beside ours:
     the K-based loading and the nominal stress first (``case_headline``), the root stress
-    under its own name, the life and what it is built from."""
+    under its own name, the life and what it is built from. ``spread``: the
+    ``realisation_spread`` of the study's runs (the row of a case run N times carries the range
+    over its N runs)."""
     rows_pub = paper.get("studies", {}).get(paper_key, {}).get("rows", []) if paper_key else []
     rows = []
     for c, r, d in cases:
@@ -498,6 +529,21 @@ def table_rows(cases, paper: dict, paper_key: str) -> list[dict]:
         row["cycles_rel_diff_pct"] = _rel_pct(
             getattr(r, "cycles_paper_form", None), row["paper_cycles"]
         )
+        sp = (spread or {}).get(c.index)
+        if sp:
+            row["realisations"] = sp["runs"]
+            kr, sr = sp["K_I_max_range_mpa_sqrt_m"], sp["root_stress_range_mpa"]
+            row["K_I_max_realisation_min_mpa_sqrt_m"], row["K_I_max_realisation_max_mpa_sqrt_m"] = (
+                kr or (None, None)
+            )
+            row["root_stress_realisation_min_mpa"], row["root_stress_realisation_max_mpa"] = sr or (
+                None,
+                None,
+            )
+            row["K_I_max_realisations"] = (
+                f"{_range_text(kr)} ({sp['finished']} of {sp['runs']} runs)" if kr else NA
+            )
+            row["realisation_spread"] = sp
         rows.append(row)
     return rows
 
@@ -530,16 +576,58 @@ def _fmt(v) -> str:
     return str(v).replace("|", "/").replace("\n", " ")
 
 
+def table_columns(rows: list[dict]) -> list[tuple[str, str]]:
+    """The long table's columns: ``TABLE_COLUMNS``, and the realisation columns after the
+    K_I,max CI when a case of the study was run more than once."""
+    if not any(row.get("realisations") for row in rows):
+        return TABLE_COLUMNS
+    at = [k for k, _ in TABLE_COLUMNS].index("K_I_max_ci95_hi_mpa_sqrt_m") + 1
+    return TABLE_COLUMNS[:at] + REALISATION_COLUMNS + TABLE_COLUMNS[at:]
+
+
+def realisation_spread(cases) -> dict[int, dict[str, Any]]:
+    """Per case run more than once (``study.realisations``): the number of runs and the range
+    (min, max) of K_I,max and of the root-stress statistic over the runs that finished, keyed
+    by the case's index. Its realisations are the cases whose ``realisation_of`` is that index."""
+    groups: dict[int, list] = {}
+    for c, r, _ in cases:
+        groups.setdefault(c.index if c.realisation_of is None else c.realisation_of, []).append(r)
+    out: dict[int, dict[str, Any]] = {}
+    for index, runs in groups.items():
+        if len(runs) < 2:
+            continue
+        ok = [r for r in runs if r.ok]
+        k_vals = [
+            v
+            for v in (_num(r.crack_loading.K_I_max_mpa_sqrt_m) for r in ok if r.crack_loading)
+            if v is not None
+        ]
+        s_vals = [v for v in (_num(r.sigma_max_mpa) for r in ok) if v is not None]
+        out[index] = {
+            "runs": len(runs),
+            "finished": len(ok),
+            "K_I_max_values_mpa_sqrt_m": k_vals,
+            "K_I_max_range_mpa_sqrt_m": [min(k_vals), max(k_vals)] if k_vals else None,
+            "root_stress_values_mpa": s_vals,
+            "root_stress_range_mpa": [min(s_vals), max(s_vals)] if s_vals else None,
+        }
+    return out
+
+
 def write_tables(rows: list[dict], out: Path) -> dict[str, str]:
     """``table.csv`` (every column, numbers rounded, CI bounds in their own columns) and
     ``table.md`` (the short table, then the long one)."""
+    columns = table_columns(rows)
     buf = io.StringIO()
     w = csv.writer(buf)
-    w.writerow([k for k, _ in TABLE_COLUMNS])
+    w.writerow([k for k, _ in columns])
     for row in rows:
-        w.writerow([_csv_value(row.get(k)) for k, _ in TABLE_COLUMNS])
+        w.writerow([_csv_value(row.get(k)) for k, _ in columns])
     atomic_write_text(out / "table.csv", buf.getvalue())
-    text = markdown_table(rows, SHORT_COLUMNS, none=NA) + "\n\n" + markdown_table(rows) + "\n"
+    short = SHORT_COLUMNS
+    if columns is not TABLE_COLUMNS:
+        short = SHORT_COLUMNS[:2] + [("K_I_max_realisations", "K_I,max over runs")] + short[2:]
+    text = markdown_table(rows, short, none=NA) + "\n\n" + markdown_table(rows, columns) + "\n"
     atomic_write_text(out / "table.md", text)
     return {"table_csv": "table.csv", "table_md": "table.md"}
 
@@ -1137,7 +1225,12 @@ def timing_summary(cases, wall_s: float) -> dict[str, Any]:
 
 
 def summary_json(
-    results_dir: Path, cases, wall_s: float, rows: list[dict] | None = None, study=None
+    results_dir: Path,
+    cases,
+    wall_s: float,
+    rows: list[dict] | None = None,
+    study=None,
+    timing: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The object ``workbench study --json`` prints (and ``summary.json``).
 
@@ -1155,19 +1248,23 @@ def summary_json(
         pub = {"sigma_max_mpa": row.get("paper_sigma_max_mpa"), "cycles": row.get("paper_cycles")}
         entry = r.summary()
         h = case_headline(c, r, d, pub, measure) if r.ok else None
+        if h is not None:
+            h["realisations"] = row.get("realisation_spread")
         entry["headline"] = h
         if h is not None:
             entry["root_stress_name"] = h["root_stress_name"]
             entry["root_stress_mpa"] = h["root_stress_mpa"]
         out_cases.append(entry)
         heads.append(h)
-    timing = timing_summary(cases, wall_s)
+    timing = timing or timing_summary(cases, wall_s)  # ``timing``: over every run, realisations too
     return {
         "results_dir": str(results_dir),
         "study": study.results_name if study is not None else Path(results_dir).name,
         "quick": bool(study.quick) if study is not None else None,
         "headline": HEADLINE_MEANING,
         "worst_case": worst_case(heads),
+        "realisations": study.settings.realisations if study is not None else None,
+        "chain": study.settings.chain if study is not None else None,
         "cases": out_cases,
         **timing,
     }

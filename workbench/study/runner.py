@@ -127,9 +127,15 @@ def run_study(
 
 
 def write_outputs(study, cases, out: Path, wall_s: float) -> dict:
+    """The tables, figures and report of a study. The runs from perturbed starts
+    (``study.realisations``) enter their case's row as the range over the runs
+    (``report.realisation_spread``); the figures and the rest show the cases themselves."""
+    spread = report.realisation_spread(cases)
+    runs_compute = report.timing_summary(cases, wall_s)
+    cases = [t for t in cases if t[0].realisation_of is None]
     s = study.settings
     paper = report.load_paper(study.source)
-    rows = report.table_rows(cases, paper, s.paper)
+    rows = report.table_rows(cases, paper, s.paper, spread)
     report.write_tables(rows, out)
     report.write_life_inputs(cases, out, s.parameter)  # the user guide's `life` examples
     xlabel = s.parameter or "case"
@@ -157,7 +163,7 @@ def write_outputs(study, cases, out: Path, wall_s: float) -> dict:
                 cases, out, figures, paper.get("studies", {}).get(s.paper, {})
             )
         )
-    summary = report.summary_json(out, cases, wall_s, rows, study)
+    summary = report.summary_json(out, cases, wall_s, rows, study, runs_compute)
     report.write_report(study, cases, rows, out, figures, extra, wall_s, life_fit, paper)
     atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary

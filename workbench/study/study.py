@@ -51,6 +51,13 @@ from workbench.errors import ConfigError
 from workbench.post.loading import STATISTICS, STRESS_CYCLES
 
 CHAINS = ("dynamic", "static")
+MAX_REALISATIONS = 50
+# the perturbation of a realisation when the config sets none: 1 urad on each roller's initial
+# orbit angle (issue 12's protocol; a small perturbation of a chaotic whirl, far below any
+# physical tolerance of a roller set)
+REALISATION_PERTURBATION_URAD = 1.0
+REALISATION_AMPLITUDE_PATH = "dynamics.initial_orbit_perturbation_urad"
+REALISATION_SEED_PATH = "dynamics.realisation_seed"
 SIGMA_MEASURES = STRESS_MEASURES
 # study settings that were removed, and where their meaning lives now
 REMOVED_SETTINGS = {
@@ -100,6 +107,14 @@ class StudySettings:
     # (workbench.post.statistics: median_per_revolution_max, p99.9 or any pXX.X,
     # gumbel_return_level; they need complete cage revolutions). The static chain: "max" only.
     statistic: str = "max"
+    # runs per case from perturbed starts (issue 21: a chaotic quantity's spread over
+    # realisations beside its CI over revolutions). 1 (default): the case alone, and the tables
+    # say the spread was not measured. N > 1: the case (realisation 0, its own start) and N - 1
+    # runs whose initial roller orbit angles are perturbed by
+    # dynamics.initial_orbit_perturbation_urad (REALISATION_PERTURBATION_URAD when unset, the
+    # protocol of issue 12) with dynamics.realisation_seed = 1 .. N - 1; the table shows the
+    # range of K_I,max and of the root stress over the N runs. Cost: N times the dynamics.
+    realisations: int = 1
     static: StaticLoad = field(default_factory=StaticLoad)
 
     def validate(self) -> None:
@@ -152,6 +167,22 @@ class StudySettings:
                 "the static chain is one load cycle 0 -> F: only 'zero_to_max' (set "
                 "[fracture] load_ratio for another R)",
             )
+        if (
+            isinstance(self.realisations, bool)
+            or not isinstance(self.realisations, int)
+            or not 1 <= self.realisations <= MAX_REALISATIONS
+        ):
+            raise ConfigError(
+                "study.realisations",
+                self.realisations,
+                f"must be a whole number of runs per case in [1, {MAX_REALISATIONS}]",
+            )
+        if self.chain == "static" and self.realisations != 1:
+            raise ConfigError(
+                "study.realisations",
+                self.realisations,
+                "the static chain has no chaotic dynamics to realise: only 1",
+            )
         if not (self.static.pocket_force_n > 0):
             raise ConfigError(
                 "study.static.pocket_force_n", self.static.pocket_force_n, "must be > 0 N"
@@ -167,6 +198,9 @@ class CaseSpec:
     params: dict[str, Any]
     config: WorkbenchConfig
     config_error: str = ""  # the validation message of an invalid config (the case then fails)
+    realisation_of: int | None = (
+        None  # the index of the case this run realises again (None: a case)
+    )
 
     @property
     def case_id(self) -> str:
@@ -324,6 +358,7 @@ def study_from_dict(data: dict, quick: bool = False, source: str = "") -> Study:
                 c.get("label") or ", ".join(f"{k}={_format_value(v)}" for k, v in sets.items())
             )
             cases.append(CaseSpec(i, label, sets, cfg))
+    cases += realisation_cases(cases, settings.realisations)
     from workbench.guards import check_study_case
 
     for c in cases:
@@ -334,6 +369,24 @@ def study_from_dict(data: dict, quick: bool = False, source: str = "") -> Study:
             # keep the error for the case: the pipeline records it as a failed case
             c.config_error = str(err)
     return Study(settings, base, cases, quick, source)
+
+
+def realisation_cases(cases: list[CaseSpec], n: int) -> list[CaseSpec]:
+    """The runs 1 .. n - 1 of every case from a perturbed start (``StudySettings.realisations``):
+    the case's config with ``dynamics.realisation_seed = k`` and its perturbation amplitude (or
+    ``REALISATION_PERTURBATION_URAD`` when it sets none), indexed after the cases."""
+    out: list[CaseSpec] = []
+    for c in cases:
+        amp = c.config.dynamics.initial_orbit_perturbation_urad
+        amp = REALISATION_PERTURBATION_URAD if amp is None else amp
+        for k in range(1, n):
+            params = {**c.params, REALISATION_AMPLITUDE_PATH: amp, REALISATION_SEED_PATH: k}
+            cfg = set_param(c.config, REALISATION_AMPLITUDE_PATH, amp)
+            cfg = set_param(cfg, REALISATION_SEED_PATH, k)
+            index = len(cases) + len(out)
+            label = f"{c.label} · realisation {k}"
+            out.append(CaseSpec(index, label, params, cfg, realisation_of=c.index))
+    return out
 
 
 def load_study(path: str | Path, quick: bool = False) -> Study:
