@@ -47,6 +47,10 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("commands", ("commands", "cli", "command")),  # on top: parse, call the public API, print
 )
 
+# Layers that may import less than every earlier layer: interop is handed the FE model and
+# the reduced cage and imports no stage after ``fe`` (docs/architecture.md).
+IMPORTS_AT_MOST = {"interop": "fe"}
+
 # The root package: ``__version__`` and a lazy facade (its imports run at attribute access).
 # Any module may import it; its own deferred imports are not edges of the graph.
 ROOT_PACKAGE = "workbench"
@@ -163,12 +167,17 @@ def layer_of(module: str, layers=LAYERS) -> int:
     )
 
 
-def order_violations(edges, root_package: str, layers=LAYERS) -> set[tuple]:
+def order_violations(edges, root_package: str, layers=LAYERS, at_most=None) -> set[tuple]:
+    """Imports of a later layer, or beyond the ceiling ``at_most`` gives a layer."""
+    at_most = IMPORTS_AT_MOST if at_most is None else at_most
+    names = [name for name, _ in layers]
     out = set()
     for e in edges:
         if root_package in (e.importer, e.imported) or is_command(e.imported):
             continue  # an import of a command is rule 2's (command_violations)
-        if layer_of(e.imported, layers) > layer_of(e.importer, layers):
+        mine, theirs = layer_of(e.importer, layers), layer_of(e.imported, layers)
+        ceiling = names.index(at_most[names[mine]]) if names[mine] in at_most else mine
+        if theirs > mine or (theirs != mine and theirs > ceiling):
             out.add(("order", e.importer, e.imported))
     return out
 
@@ -249,14 +258,14 @@ def verify_catalogue(core: Path) -> list[str]:
     return listed
 
 
-def violations(root: Path, layers=LAYERS, registry=None) -> set[tuple]:
+def violations(root: Path, layers=LAYERS, registry=None, at_most=None) -> set[tuple]:
     """Every violation of rules 1-3 in the package at ``root``; ``registry`` = (module, file
     relative to ``root``) of a ``CASE_IMPORTS`` catalogue whose edges rule 3 leaves out."""
     edges = import_edges(root)
     ignore = frozenset()
     if registry is not None and (root / registry[1]).is_file():
         ignore = frozenset((registry[0], m) for m in verify_catalogue(root / registry[1]))
-    found = order_violations(edges, root.name, layers) | command_violations(edges)
+    found = order_violations(edges, root.name, layers, at_most) | command_violations(edges)
     return found | circles(edges, root.name, ignore)
 
 
@@ -379,6 +388,23 @@ def test_scanner_finds_an_import_against_the_order(tmp_path):
         | {"high/__init__.py": "", "high/c.py": ""},
     )
     assert violations(root, TOY_LAYERS) == {("order", "pkg.low.a", "pkg.high.c")}
+
+
+def test_scanner_keeps_a_layer_under_its_ceiling(tmp_path):
+    root = _package(
+        tmp_path,
+        {
+            "low/__init__.py": "",
+            "high/__init__.py": "",
+            "verify/__init__.py": "",
+            "verify/a.py": "import pkg.low\n",
+            "verify/b.py": "import pkg.high\n",
+        },
+    )
+    assert violations(root, TOY_LAYERS, at_most={"tools": "low"}) == {
+        ("order", "pkg.verify.b", "pkg.high")
+    }
+    assert violations(root, TOY_LAYERS, at_most={}) == set()
 
 
 def test_scanner_finds_a_base_module_reaching_a_stage(tmp_path):
