@@ -43,8 +43,8 @@ from workbench.errors import ConfigError
 
 SETTINGS = ("rtol", "duration_s", "modes_cutoff_hz")
 REFINEMENT = {"rtol": 0.1, "duration_s": 2.0, "modes_cutoff_hz": 1.5}
-# The cage whirl of the N1013 case settles after 30-40 ms (measured on the 1.5 mm mesh,
-# issue 12): statistics start after 40 ms unless the run's record says otherwise.
+# The cage motion of the N1013 case settles after 30-40 ms (docs/theory/statistics.md, "Why a
+# statistic"): statistics start after 40 ms unless the run's record says otherwise.
 DEFAULT_SETTLE_S = 0.04
 # The dynamics' default modal basis is the 30 lowest elastic modes (dynamics.simulate).
 DEFAULT_MODE_COUNT = 30
@@ -56,12 +56,12 @@ class ProtocolOptions:
 
     statistic: str = "median_per_revolution_max"
     measure: str = "von_mises"
-    tolerance: float = 0.05  # relative change accepted as converged (issue 12: 5 %)
+    tolerance: float = 0.05  # relative change accepted as converged (docs/theory/statistics.md)
     max_refinements: int = 2
     rtol: float = 0.0  # 0: dynamics.rtol of the case
-    # 0.3 s: about 13 cage revolutions at 2705 r/min, 11 after the 0.04 s settle window (the
-    # issue's >= 10 revolutions; studies/convergence.toml has the same); 0: the case's own
-    # dynamics.duration_s.
+    # 0.3 s: about 13 cage revolutions at 2705 r/min, 11 after the 0.04 s settle window (at
+    # least 10, docs/theory/statistics.md; studies/convergence.toml has the same); 0: the
+    # case's own dynamics.duration_s.
     duration_s: float = 0.3
     modes_cutoff_hz: float = 0.0  # 0: dynamics.modes_cutoff_hz, else the max_modes-th mode
     settle_s: float = -1.0  # < 0: the run's own settle time (its warm-up), at least 0.04 s

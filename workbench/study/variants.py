@@ -1,6 +1,6 @@
 """Variants of a study: the same base config and settings, an explicit list of cases.
 
-The discriminating experiments of issue 12 (realisations, tornado) each turn one study file
+The discriminating experiments (realisations, tornado: docs/studies.md) each turn one study file
 into a list of cases (``{"label": ..., "set": {dotted.path: value}}``) and run them as one
 study (``runner.run_study``: the stage caches, ``--jobs``, the report); this module only joins
 them: ``variant_study`` builds the Study, ``case_statistics`` reads back per case the statistic

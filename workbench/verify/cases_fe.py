@@ -537,7 +537,7 @@ def cage_mass_inertia(size_mm: float = 1.0, density_scale: float = 1.0, **_) -> 
         "annulus minus Z sector pockets: m = rho [pi(ro^2-ri^2)W - Z alpha(ro^2-ri^2)L], I_zz = rho [pi(ro^4-ri^4)W/2"
         " - Z alpha(ro^4-ri^4)L/2], I_xx = I_zz/2 + rho[pi(ro^2-ri^2)W^3/12 - Z alpha(ro^2-ri^2)L^3/12]"
     )
-    tol = 0.005  # facetted cylinders: the mesh volume check of issue 2 allows 0.5 %
+    tol = 0.005  # facetted cylinders: the mesh volume test allows 0.5 % (tests/test_mesh_cache_cli.py)
     return [
         Check("mass (kg)", mass, ref["mass"], src, tol),
         Check("polar inertia I_zz (kg m^2)", Izz, ref["Izz"], src, tol),

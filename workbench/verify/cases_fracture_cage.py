@@ -10,14 +10,9 @@ with the front mean of the extrapolated K (G summed over the three modes).
 The mesh is coarse away from the crack (1.0 mm) with a front size h = 0.03 mm
 and a constant-size zone of radius R = 0.3 mm = 10 h (``front_zone_radius_mm``);
 the fit window is 10 elements, so it ends inside the zone (the rule: window
-n <= R / h). Measured on 2026-12-13 (docs/theory/fracture.md, "The cage"):
-
-* with the zone (44k nodes): K_closure = 0.986 MPa sqrt m (da = 0.15 mm; 1.004 at
-  da = 0.3 mm), sqrt(E' G_extrapolation) = 1.010 (+2.4 %); front-mean K_I = 0.978 /
-  1.000 / 0.998 MPa sqrt m for windows 5 / 10 / 20 (K(5)/K(20) - 1 = -2.0 %);
-* without it (``front_zone_radius_mm = 0``, the former mesher; 13.9k nodes):
-  K_closure = 0.909, sqrt(E' G_extrapolation) = 0.713 (-21.6 %), K_I = 0.632 /
-  0.705 / 0.751 (K(5)/K(20) - 1 = -15.8 %): both checks fail.
+n <= R / h). With the zone both checks pass with a margin, without it
+(``front_zone_radius_mm = 0``, the former mesher) both fail: the measured errors of each are
+in docs/theory/fracture.md, "The cage".
 
 ``front_zone_radius_mm`` and SIF options may be passed as keywords (the test
 passes ``front_zone_radius_mm=0`` and checks that the case then fails).
@@ -32,8 +27,9 @@ from functools import lru_cache
 from workbench.mesh import names
 from workbench.verify.core import Check, case
 
-CAGE_CLOSURE_TOL = 0.05  # measured +2.4 % (window 10, da = 0.15 mm); -21.6 % without the zone
-CAGE_WINDOW_TOL = 0.04  # measured K(5)/K(20) - 1 = -2.0 %; -15.8 % without the zone
+# between the errors with and without the front zone (docs/theory/fracture.md, "The cage")
+CAGE_CLOSURE_TOL = 0.05
+CAGE_WINDOW_TOL = 0.04
 CAGE_DA_MM = 0.15  # 5 front elements
 CAGE_WINDOW = 10  # elements; ends at 0.3 mm = R, inside the zone (ligament ahead 0.47 mm)
 
@@ -110,7 +106,8 @@ def cage_extrapolation_vs_closure(front_zone_radius_mm: float = 0.3, **opts) -> 
 
 
 # ----------------------------------------------------------------- the K history against statics
-K_HISTORY_TOL = 0.02  # issue 19: the K of the history at an instant within 2 % of a static solve
+# the K of the history at an instant within 2 % of a static solve (docs/theory/crack_loading.md)
+K_HISTORY_TOL = 0.02
 
 
 def _k_history_checks(

@@ -2,8 +2,9 @@
 
 The SENT grown at constant amplitude against the Paris integral of Tada's
 F(a/W); the first kink of an inclined crack against the MTS closed form; a
-penny crack that must stay circular. Tolerances are those of issue 13;
-measured values in docs/theory/fracture.md.
+penny crack that must stay circular. Tolerances are the growth loop's acceptance criteria
+(docs/theory/fracture.md, "Crack growth with remeshing"); the values computed in the last
+full run are in docs/verification.md.
 """
 
 from __future__ import annotations
@@ -13,9 +14,9 @@ from functools import lru_cache
 
 from workbench.verify.core import Check, case
 
-SENT_CYCLES_TOL = 0.03  # issue 13
-KINK_TOL_DEG = 2.0  # issue 13
-PENNY_ASPECT_TOL = 0.02  # issue 13: max/min radius - 1 after five steps
+SENT_CYCLES_TOL = 0.03  # acceptance criteria of the growth loop (docs/theory/fracture.md)
+KINK_TOL_DEG = 2.0
+PENNY_ASPECT_TOL = 0.02  # max/min radius - 1 after five steps
 
 
 def _paris():
@@ -119,7 +120,7 @@ def penny_circular(steps=5, **opts) -> list[Check]:
         Check(
             "mean radius growth / (steps x da_max)",
             grown / (steps * 0.2e-3),
-            0.9,  # measured 0.954: stations off the lead advance slightly less, remeshing
+            0.9,  # stations off the lead advance slightly less (remeshing); value: docs/verification.md
             "uniform K: every station advances about da_max",
             0.0,
             "ge",
@@ -127,7 +128,7 @@ def penny_circular(steps=5, **opts) -> list[Check]:
     ]
 
 
-SURFACE_ASPECT_TOL = 0.05  # issue 13
+SURFACE_ASPECT_TOL = 0.05  # acceptance criterion of the growth loop (docs/theory/fracture.md)
 
 
 @case("growth.surface_aspect", stage="fracture", quick=False)

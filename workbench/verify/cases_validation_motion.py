@@ -1,4 +1,4 @@
-"""Validation against published cage-motion findings (issue 23): the guide / pocket clearance ratio.
+"""Validation against published cage-motion findings (docs/validation.md): the guide / pocket clearance ratio.
 
 Data, sources, how each was read and the pass criterion (fixed before the case ran):
 ``tests/data/validation/clearance_ratio.json``. The case runs the rigid-cage N1013 model at a
