@@ -32,9 +32,10 @@ ROOT = Path(__file__).resolve().parents[1] / "workbench"
 # subpackages of ``workbench`` that belong to it. Modules of one layer may import each other
 # (rule 3 still forbids circles); a module may import any earlier layer.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("base", ("errors", "contracts", "lazy", "threads")),  # no workbench imports but base
+    # errors, contracts, and the files and checksums (storage) that the config writes through
+    ("base", ("errors", "contracts", "lazy", "threads", "storage", "integrity")),
     ("config", ("config",)),
-    ("support", ("storage", "integrity", "guards")),  # files, checksums, size-guard mechanics
+    ("support", ("guards",)),  # the guard mechanics (reads its limits through the config)
     ("mesh", ("mesh",)),
     ("fe", ("fe",)),
     ("reduction", ("reduction",)),
@@ -59,7 +60,8 @@ ROOT_PACKAGE = "workbench"
 # work today (the lead empties this list after merging; any other violation fails now):
 #   - every ``cli*.py`` moves to ``workbench/commands/`` (issue 24 item 1), which removes the
 #     command-layer entries and ``dynamics/cli.py`` -> ``post.history`` / ``fracture.sif``;
-#   - size estimates move from ``guards.py`` into their stages (item 6);
+#   - size estimates move from ``guards.py`` into their stages, and the atomic writes from
+#     ``config/core.py`` into one storage module of the base layer (item 6);
 #   - the circles ``root_stress`` <-> ``root_stress_kernel`` and ``report`` <-> ``study``
 #     are opened (items 3 and 7).
 # The verify registry (``verify.core`` imports the case modules inside the ``CASE_IMPORTS``
@@ -74,6 +76,7 @@ KNOWN_TODAY: frozenset[tuple] = frozenset(
         ("order", "workbench.guards", "workbench.mesh.cage"),  # size estimates (item 6)
         ("order", "workbench.guards", "workbench.dynamics.quasistatic"),
         ("order", "workbench.guards", "workbench.post.statistics"),
+        ("order", "workbench.integrity", "workbench.config.core"),  # atomic writes (item 6)
         # rule 2, a module outside the commands imports a command module
         ("command", "workbench.caches", "workbench.mesh.cli"),  # add_cache_folder_argument
         ("command", "workbench.study.convergence", "workbench.dynamics.cli"),  # reduced_cage_of
