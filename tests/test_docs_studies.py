@@ -54,7 +54,10 @@ def test_the_example_loads_as_a_study_full_and_quick(tmp_path):
     path.write_text(example_block(MANUAL.read_text(encoding="utf-8")), encoding="utf-8")
     full = load_study(path, quick=False)
     quick = load_study(path, quick=True)
-    assert [c.params["cracks[0].depth_mm"] for c in full.cases] == [0.47, 0.94, 1.41, 1.88]
+    cases = [c for c in full.cases if c.realisation_of is None]
+    assert [c.params["cracks[0].depth_mm"] for c in cases] == [0.47, 0.94, 1.41, 1.88]
+    assert len(full.cases) == 3 * len(cases) and full.settings.realisations == 3
+    assert len(quick.cases) == 4  # one run per case in the quick table
     assert full.settings.statistic == "median_per_revolution_max"
     assert quick.settings.statistic == "p90"
     assert quick.cases[0].config.mesh.size_mm == 1.5
