@@ -39,6 +39,7 @@ def realisation_cases(study, n: int, amplitude_urad: float) -> list[dict]:
             "set": {**c.params, AMPLITUDE_PATH: amplitude_urad, SEED_PATH: k},
         }
         for c in study.cases
+        if c.realisation_of is None  # the file's own runs (study.realisations) are not cases
         for k in range(n)
     ]
 

@@ -38,7 +38,8 @@ def test_every_study_file_loads_full_and_quick():
 def test_depth_study_sets_the_paper_depths_and_quick_coarsens_the_mesh():
     full = load_study("studies/crack_depth.toml")
     quick = load_study("studies/crack_depth.toml", quick=True)
-    assert [c.config.cracks[0].depth_mm for c in full.cases] == [0.47, 0.94, 1.41, 1.88]
+    cases = [c for c in full.cases if c.realisation_of is None]  # and 2 runs each (realisations)
+    assert [c.config.cracks[0].depth_mm for c in cases] == [0.47, 0.94, 1.41, 1.88]
     assert all(c.config.mesh.size_mm == 0.5 for c in full.cases)
     assert all(c.config.mesh.size_mm > 1.0 for c in quick.cases)
     assert all(

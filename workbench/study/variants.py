@@ -26,10 +26,10 @@ def variant_study(
     without nephograms (``render = false``) or mesh-independence section."""
     data = copy.deepcopy(data)
     for table in (data.setdefault("study", {}), data.get("quick", {}).get("study", {})):
-        for k in SWEEP_KEYS:
+        for k in (*SWEEP_KEYS, "realisations"):  # a variant's case list is explicit
             table.pop(k, None)
     data["study"].update(
-        {"name": name, "cases": cases, "render": False, "richardson": False},
+        {"name": name, "cases": cases, "render": False, "richardson": False, "realisations": 1},
     )
     return study_from_dict(data, quick=quick, source=source)
 
