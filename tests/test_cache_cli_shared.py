@@ -8,7 +8,7 @@ import pytest
 
 from workbench.caches import cache_info
 from workbench.cli import main
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 
 
 @pytest.fixture()

@@ -10,7 +10,7 @@ from workbench.study.convergence import ProtocolSettings, run_protocol, simulate
 
 @pytest.mark.slow
 def test_protocol_runs_on_simulate_with_a_ring_cage():
-    from workbench.dynamics.flexible import SyntheticRingCage
+    from workbench.testing import SyntheticRingCage
 
     cfg = n1013()
     reduced = SyntheticRingCage(cfg, n_pairs=3)

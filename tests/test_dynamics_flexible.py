@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.errors import ConfigError
+from workbench.testing import SyntheticRingCage
 from workbench.verify.core import assert_case, run_case
 
 

@@ -10,13 +10,14 @@ import pytest
 from scipy.integrate import quad
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.laws.guidance import (
     guide_patch_forces,
     short_bearing_angular_pressure,
     short_bearing_guide,
 )
 from workbench.dynamics.model import BearingModel
+from workbench.testing import SyntheticRingCage
 
 CASES = [(0.3, 0.0, 800.0), (0.8, 0.0, -600.0), (0.6, 40.0, 700.0), (0.93, -25.0, 900.0)]
 

@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.integrate import integrate
 from workbench.dynamics.jacobian import structured_jacobian
 from workbench.dynamics.model import BearingModel
 from workbench.errors import ConfigError, SolverError
+from workbench.testing import SyntheticRingCage
 
 
 def _perturbed_state(model, rng):

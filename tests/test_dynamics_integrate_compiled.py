@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.jacobian import structured_jacobian
 from workbench.dynamics.model import BearingModel
+from workbench.testing import SyntheticRingCage
 
 pytest.importorskip("numba")
 

@@ -14,13 +14,14 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.laws.guidance import (
     FILM_SAMPLES,
     guide_patch_forces,
     short_bearing_angular_pressure,
 )
 from workbench.dynamics.model import BearingModel
+from workbench.testing import SyntheticRingCage
 
 pytest.importorskip("numba")
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage
 from workbench.dynamics.results import SimulationResult
 from workbench.dynamics.simulate import simulate
+from workbench.testing import SyntheticRingCage
 
 
 def test_simulate_flexible_round_trip(tmp_path):

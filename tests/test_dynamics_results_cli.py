@@ -125,7 +125,7 @@ def test_simulate_flexible_json_root_stress_block(monkeypatch, capsys):
     # the flexible path of the CLI on the synthetic ring cage (no mesh): the root_stress block
     # and the options that reach it
     from workbench.dynamics import cli as dyn_cli
-    from workbench.dynamics.flexible import SyntheticRingCage
+    from workbench.testing import SyntheticRingCage
 
     monkeypatch.setattr(
         dyn_cli, "flexible_cage_of", lambda cfg, *a, **k: (None, SyntheticRingCage(cfg, n_pairs=3))

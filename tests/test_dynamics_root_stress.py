@@ -18,7 +18,7 @@ from workbench.dynamics.root_stress import (
 from workbench.fe import FEModel
 from workbench.fe.stress import principal_stresses, von_mises
 from workbench.reduction import reduce_cage
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +60,8 @@ def test_operator_is_the_reduced_cages_root_stress(reduced):
 
 class _Model:
     """The recorder's view of a model: the state layout and the interface forces of a state."""
+
+    compiled = cage = None  # no compiled kernel, no cage body (the recorder's numpy path)
 
     def __init__(self, reduced, forces):
         n = reduced.n_modes

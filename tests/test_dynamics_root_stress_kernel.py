@@ -13,12 +13,12 @@ import pytest
 from workbench.config import n1013
 from workbench.config.reduction import ReductionOptions
 from workbench.dynamics.root_stress import RootStressRecorder
-from workbench.dynamics.root_stress_kernel import spectral_block_norms
+from workbench.dynamics.root_stress_kernel import CNT_PATH_CLEARED, spectral_block_norms
 from workbench.fe import FEModel
 from workbench.fe.stress import von_mises
 from workbench.post.statistics import revolution_extremes
 from workbench.reduction import reduce_cage
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 
 
 @pytest.fixture(scope="module")
@@ -31,6 +31,8 @@ def reduced():
 class _Model:
     """The recorder's view of a model without a compiled kernel: the state layout and the
     interface forces of a state (looked up by its time)."""
+
+    compiled = cage = None  # no compiled kernel, no cage body (the recorder's numpy path)
 
     def __init__(self, n, forces_at):
         self.layout = types.SimpleNamespace(
@@ -182,7 +184,7 @@ def test_compiled_fast_path_matches_a_dense_evaluation_of_every_element():
     record = exact >= np.maximum.accumulate(np.r_[-np.inf, exact[:-1]])
     assert np.allclose(st.von_mises_pa[record], exact[record], rtol=1e-9, atol=0)
     assert rec.off_front_maxima > 0  # the max lay off this front: the bound caught it
-    assert rec._count("CNT_PATH_CLEARED") > 0  # the path bound (3) cleared groups here
+    assert rec._count(CNT_PATH_CLEARED) > 0  # the path bound (3) cleared groups here
     # every element a candidate (no bound): the series of all three measures is the dense
     # one at every step (von Mises, max principal in closed form, signed opening)
     from workbench.dynamics.root_stress import crack_normal_of, max_principal

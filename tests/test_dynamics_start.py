@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage
 from workbench.dynamics.integrate import integrate
 from workbench.dynamics.root_stress import RootStressRecorder
 from workbench.dynamics.simulate import build_model, simulate
 from workbench.dynamics.start import flexible_start, quasi_static_modes
 from workbench.fe.stress import von_mises
 from workbench.post.history import root_stress_summary
+from workbench.testing import SyntheticRingCage
 
 
 def _ring_model(cfg=None, n_pairs=4):

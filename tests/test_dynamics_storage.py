@@ -12,7 +12,7 @@ from workbench.dynamics.results import STORAGE_DTYPES, SimulationResult
 from workbench.fe import FEModel
 from workbench.post.history import steps_from_result
 from workbench.reduction import reduce_cage
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 
 
 @pytest.fixture(scope="module")

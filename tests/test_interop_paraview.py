@@ -15,7 +15,7 @@ from workbench.interop.paraview import (
     write_case_fields,
     write_case_fields_from_npz,
 )
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 
 
 @pytest.fixture(scope="module")

@@ -24,6 +24,8 @@ class _TwoModeCage:
     interface_positions = np.array([[0.04, -0.004, 0.0], [0.04, 0.004, 0.0], [0.043, 0.0, 0.0]])
     modal_stiffness = np.array([4.0, 25.0])
     crack_normal = np.array([1.0, 0.0, 0.0])
+    guide_patch_index = np.array([2])  # the rows of guide_0, guide_1, ...
+    root_stress_centrifugal = None  # not known
 
     def __init__(self):
         m = np.zeros((3, 3, 2))

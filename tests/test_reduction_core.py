@@ -13,7 +13,7 @@ from workbench.config.reduction import ReductionOptions
 from workbench.errors import CacheError, ConfigError, MeshError, SolverError
 from workbench.fe import FEModel
 from workbench.reduction import ReducedCage, reduce_cached, reduce_cage
-from workbench.reduction.synthetic import synthetic_cage
+from workbench.testing import synthetic_cage
 from workbench.verify.core import assert_case, run_case
 
 QUICK_CASES = [

@@ -10,8 +10,10 @@ inside (m, N, Pa, s, rad); conversions to mm / MPa / r/min happen at the edges
 (CLI, report) and the field names say so.
 
 ``ReducedCageLike``
-    What the dynamics uses of a reduced flexible cage (``reduction.ReducedCage``
-    and the test double ``dynamics.flexible.SyntheticRingCage`` satisfy it).
+    Everything the dynamics and the post stage use of a reduced flexible cage
+    (``reduction.ReducedCage`` and the test double ``workbench.testing.SyntheticRingCage``
+    implement all of it; ``tests/test_contracts.py`` checks both, every declared name).
+    What a cage may lack is declared as such (``None``, an empty array), never probed.
     The root stress is the *mode-acceleration* (static-correction) form
 
         sigma_root = Psi q + S_res f_iface + omega^2 sigma_cf,res
@@ -47,9 +49,15 @@ import numpy as np
 STRESS_MEASURES = ("von_mises", "max_principal", "opening")
 
 
+# The planar inertia invariants of the floating-frame cage (``dynamics.flexible``): a (n,),
+# P (n, n), G (n, n) skew, c (n,); keys of ``ReducedCageLike.planar_invariants()``.
+PLANAR_INVARIANTS = ("a", "P", "G", "c")
+
+
 @runtime_checkable
 class ReducedCageLike(Protocol):
-    """The reduced flexible cage as the floating-frame dynamics consumes it (SI, cage frame)."""
+    """The reduced flexible cage as the floating-frame dynamics and the post stage consume it
+    (SI, cage frame). Every name a consumer reads is declared here (``REDUCED_CAGE_NAMES``)."""
 
     mass: float
     center_of_mass: np.ndarray  # (3,)
@@ -62,9 +70,27 @@ class ReducedCageLike(Protocol):
     interface_modes: np.ndarray  # (r, 3, n) reference-node translation per unit q
     root_element_ids: np.ndarray  # (k,)
     root_stress_modes: np.ndarray  # (k, 6, n) Psi
+    crack_normal: np.ndarray  # (3,) unit crack-plane normal at the root; zeros: no crack
+    root_front_mask: np.ndarray  # (k,) bool: root elements on the crack front / notch root
+    # the mode-acceleration terms as matrices: S_res (k, 6, r, 3) and sigma_cf,res (k, 6); both
+    # None when the cage has no matrix form (then ``root_stress`` is called at every step)
+    root_stress_residual: np.ndarray | None
+    root_stress_centrifugal_residual: np.ndarray | None
+    # (k, 6) static root stress of the free spinning cage per unit Omega^2; None: not known
+    root_stress_centrifugal: np.ndarray | None
+    recovery_nodes: np.ndarray  # (p,) mesh nodes of the displacement recovery (p may be 0)
 
     @property
     def n_modes(self) -> int: ...
+
+    @property
+    def guide_patch_index(self) -> np.ndarray:
+        """(g,) rows of ``interface_names`` of ``guide_0``, ``guide_1``, ... (k order)."""
+        ...
+
+    def planar_invariants(self) -> dict[str, np.ndarray]:
+        """The planar inertia invariants ``PLANAR_INVARIANTS`` (a, P, G, c) of the kept modes."""
+        ...
 
     def root_stress(
         self,
@@ -80,10 +106,37 @@ class ReducedCageLike(Protocol):
         """
         ...
 
+    def recover_displacement(
+        self,
+        q: np.ndarray,
+        nodes: np.ndarray | None = None,
+        interface_forces: np.ndarray | None = None,
+        omega: float = 0.0,
+    ) -> np.ndarray:
+        """(p, 3) m: elastic displacement at the recovery nodes (or ``nodes``), with the
+        static residual of the dropped modes as in ``root_stress``."""
+        ...
+
+    def recovery_operator(self, dtype=np.float64) -> np.ndarray:
+        """(3p, n + 3r + 1) U with U @ [q; f.ravel(); Omega^2] = the recovery displacement."""
+        ...
+
     def select(self, max_hz: float | None = None, count: int | None = None) -> ReducedCageLike:
         """The lowest modes (below ``max_hz`` and/or the first ``count``), with the residual
         flexibility of the dropped modes kept, so the static correction stays exact."""
         ...
+
+
+def _protocol_names(protocol) -> tuple[str, ...]:
+    names = set(protocol.__annotations__)
+    names |= {k for k, v in vars(protocol).items() if not k.startswith("_") and callable(v)}
+    names |= {k for k, v in vars(protocol).items() if isinstance(v, property)}
+    return tuple(sorted(names))
+
+
+# Every name of the reduced-cage contract (attributes, properties, methods): what a
+# conforming object must have (``workbench.testing.missing_contract_names``).
+REDUCED_CAGE_NAMES = _protocol_names(ReducedCageLike)
 
 
 @dataclass

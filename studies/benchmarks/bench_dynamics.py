@@ -147,7 +147,7 @@ def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
 
 def main(argv=None) -> None:
     from workbench.config import n1013
-    from workbench.dynamics.flexible import SyntheticRingCage
+    from workbench.testing import SyntheticRingCage
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(

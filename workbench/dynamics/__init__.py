@@ -1,6 +1,6 @@
 """Stage: dynamics.
 
-Public surface: ``BearingModel`` (model), ``CageBody`` / ``cage_body_from_reduced`` / ``SyntheticRingCage``
+Public surface: ``BearingModel`` (model), ``CageBody`` / ``cage_body_from_reduced``
 (flexible), ``SimulationResult``
 (workbench.dynamics.results), ``load_distribution`` / ``load_distribution_from_config``
 (workbench.dynamics.quasistatic), ``characteristic_frequencies``
@@ -58,7 +58,6 @@ def _results():
 
 _LAZY = {
     "CageBody": _flexible,
-    "SyntheticRingCage": _flexible,
     "cage_body_from_reduced": _flexible,
     "characteristic_frequencies": _frequencies,
     "IntegrationResult": _integrate,
@@ -73,7 +72,6 @@ __all__ = [
     "CageBody",
     "IntegrationResult",
     "SimulationResult",
-    "SyntheticRingCage",
     "cage_body_from_reduced",
     "characteristic_frequencies",
     "load_distribution",

@@ -26,10 +26,9 @@ H = I(q) theta' + h.q', and the energy T + 1/2 q^T K q are conserved when no
 force acts and D = 0 (checked by the verification cases).
 
 A ``CageBody`` is built either from the cage geometry (rigid, n = 0) or from a
-``ReducedCage`` of the reduction stage (pocket-wall reference nodes and their
-mode shapes). ``SyntheticRingCage`` is a hand-made ReducedCage-like object
-(inextensional modes of a thin ring) used by tests and the benchmark until a
-real reduced cage is available.
+reduced cage (``contracts.ReducedCageLike``: a ``ReducedCage`` of the reduction stage, or
+the test double ``workbench.testing.SyntheticRingCage``): pocket-wall reference nodes and
+their mode shapes.
 """
 
 from __future__ import annotations
@@ -225,38 +224,16 @@ def rigid_cage_body(cfg) -> CageBody:
     return body
 
 
-def planar_invariants(reduced) -> dict:
-    """Planar inertia invariants a, P, G, c of a reduced cage (see the module docstring).
-
-    From the ReducedCage's volume integrals (Shabana 2020 ch. 5; reduction.reduced):
-    a_k = modal_moment[x,x,k] + modal_moment[y,y,k], P_kl = modal_cross[x,x,k,l] +
-    modal_cross[y,y,k,l], G_kl = (int rho phi_k x phi_l dV)_z, c_l = modal_rotation_coupling[z, l].
-    An object with its own ``planar_invariants()`` (the synthetic ring) provides them
-    directly; without either, the mean-axis in-plane approximation a = c = 0, P = I, G = 0.
-    """
-    if hasattr(reduced, "planar_invariants"):
-        return reduced.planar_invariants()
-    if hasattr(reduced, "modal_cross") and hasattr(reduced, "modal_moment"):
-        mm, mc = np.asarray(reduced.modal_moment), np.asarray(reduced.modal_cross)
-        G = (
-            reduced.modal_cross_product()[2]
-            if hasattr(reduced, "modal_cross_product")
-            else mc[0, 1] - mc[1, 0]
-        )
-        c = np.asarray(getattr(reduced, "modal_rotation_coupling", np.zeros((3, mm.shape[-1]))))[2]
-        return {"a": mm[0, 0] + mm[1, 1], "P": mc[0, 0] + mc[1, 1], "G": G, "c": c}
-    return {}
-
-
 def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
-    """CageBody of a ReducedCage (reduction stage contract) in its mean-axis frame.
+    """CageBody of a reduced cage (``contracts.ReducedCageLike``) in its mean-axis frame.
 
     Pocket-wall reference nodes ``pocket_{j}_wall_minus/plus``: positions relative to the
     centre of mass, in-plane mode shapes ``interface_modes[:, :2, :]``. The planar
-    invariants a, P, G, c are taken from ``reduced.planar_invariants()`` when the
-    reduction provides it; otherwise a = c = 0, P = I, G = 0 (the mean-axis, in-plane
-    approximation: for the N1013 cage the neglected terms scale with
-    (omega_cage / omega_1)^2 ~ 1e-3).
+    invariants a, P, G, c (module docstring) are the reduced cage's
+    ``planar_invariants()``: for a ``ReducedCage`` from its volume integrals (Shabana 2020
+    ch. 5), a_k = modal_moment[x,x,k] + modal_moment[y,y,k], P_kl = modal_cross[x,x,k,l] +
+    modal_cross[y,y,k,l], G_kl = (int rho phi_k x phi_l dV)_z, c_l =
+    modal_rotation_coupling[z, l].
     """
     iface = list(reduced.interface_names)
     pos = np.asarray(reduced.interface_positions, dtype=float)
@@ -281,8 +258,7 @@ def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
     gidx, gang = gidx[order], gang[order]
     centre = 0.5 * (walls["plus"] + walls["minus"])
     n = centre / np.linalg.norm(centre, axis=1)[:, None]
-    nm = int(reduced.n_modes)
-    inv = planar_invariants(reduced)
+    inv = reduced.planar_invariants()
     inertia = np.asarray(reduced.inertia, dtype=float)
     body = CageBody(
         mass=float(reduced.mass),
@@ -293,13 +269,13 @@ def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
         wall_modes=wmodes,
         modal_stiffness=np.asarray(reduced.modal_stiffness, dtype=float),
         modal_damping=np.asarray(reduced.modal_damping, dtype=float),
-        a=np.asarray(inv.get("a", np.zeros(nm)), dtype=float),
-        P=np.asarray(inv.get("P", np.eye(nm)), dtype=float),
-        G=np.asarray(inv.get("G", np.zeros((nm, nm))), dtype=float),
-        c=np.asarray(inv.get("c", np.zeros(nm)), dtype=float),
+        a=np.asarray(inv["a"], dtype=float),
+        P=np.asarray(inv["P"], dtype=float),
+        G=np.asarray(inv["G"], dtype=float),
+        c=np.asarray(inv["c"], dtype=float),
         reduced=reduced,
         guide_angles=gang,
-        guide_modes=modes[gidx, :2, :] if gidx.size else np.zeros((0, 2, nm)),
+        guide_modes=modes[gidx, :2, :] if gidx.size else np.zeros((0, 2, int(reduced.n_modes))),
         wall_index=windex,
         guide_index=gidx,
         n_interfaces=len(iface),
@@ -308,175 +284,3 @@ def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
     # the config says the pockets are milled with parallel walls
     body.set_wall_planes(cfg.cage.pocket_walls if cfg is not None else "radial", axis=-com[:2])
     return body
-
-
-class SyntheticRingCage:
-    """ReducedCage-like model of the cage as a thin ring with its inextensional bending modes.
-
-    Mode (n, cos): u_r = A cos n theta, u_theta = -(A/n) sin n theta; (n, sin) rotated by
-    pi/(2n); n = 2 .. 1 + n_pairs. Mass normalisation: A^2 = 1/(mu R pi (1 + 1/n^2)),
-    mu the mass per unit length. Frequencies of a free ring (Hoppe 1871; Blevins,
-    Formulas for Natural Frequency and Mode Shape, table 9-1):
-        omega_n = sqrt(EI/(mu R^4)) n (n^2 - 1)/sqrt(n^2 + 1).
-    The exact planar invariants of these modes: a = 0, P = identity, and the Coriolis
-    coupling of each (cos, sin) pair G = +-2n/(n^2 + 1) (Bryan's gyroscopic effect).
-    Root stress: hoop bending stress E (t/2) dkappa at the crack pocket's corner, with
-    dkappa = (n^2 - 1) A cos(n theta)/R^2 per unit modal coordinate; the crack normal is the
-    hoop direction there. EI uses the two side beams (the cross-section through a pocket),
-    mu the whole cage. Interfaces: the 2 Z pocket walls and ``n_guide`` bore patches centred
-    at 2 pi k / n_guide (all on the ring's centre line, where the modes are known).
-
-    ``select`` keeps the residual flexibility of the dropped modes, so that
-    ``root_stress(q, f)`` = Psi q + S_res f with S_res = sum_dropped psi_k phi_k^T / omega_k^2
-    (mode acceleration, Craig & Kurdila 2006 sec. 14.5) reproduces the static stress of the
-    full mode set whatever the cut (the ring's inextensional modes have a = 0, so there is
-    no centrifugal residual).
-    """
-
-    def __init__(self, cfg, n_pairs: int = 10, damping_ratio: float = 0.02, n_guide: int = 8):
-        c = cfg.cage
-        mm = 1e-3
-        Z = cfg.bearing.n_rollers
-        m, I0 = cage_mass_properties(cfg)
-        R = cfg.bearing.pitch_diameter_mm * mm / 2
-        t = c.radial_thickness_mm * mm
-        E = cfg.cage_material.E
-        EI = E * (c.guide_land_width_mm * mm) * t**3 / 12.0
-        mu = m / (2 * math.pi * R)
-        self.mass = m
-        self.center_of_mass = np.zeros(3)
-        self.inertia = np.diag([I0 / 2, I0 / 2, I0])
-        orders = np.repeat(np.arange(2, 2 + n_pairs), 2)
-        kinds = np.tile([0, 1], n_pairs)
-        self._orders, self._kinds = orders, kinds
-        self._w0 = math.sqrt(EI / (mu * R**4))
-        omega = self._w0 * orders * (orders**2 - 1) / np.sqrt(orders**2 + 1)
-        self.frequencies_hz = omega / (2 * math.pi)
-        self.n_modes = orders.size
-        self.modal_stiffness = omega**2
-        self.modal_damping = 2 * damping_ratio * omega
-        self._amp = 1.0 / np.sqrt(mu * R * math.pi * (1 + 1.0 / orders**2))
-        self._R, self._t, self._E = R, t, E
-        half_w = c.pocket_width_mm * mm / 2
-        ang = 2 * math.pi * np.arange(Z) / Z
-        iface, angles = [], []
-        for j in range(Z):
-            for side, sgn in (("minus", -1), ("plus", 1)):
-                iface.append(names.pocket_wall(j, side))
-                angles.append(ang[j] + sgn * half_w / R)
-        for k in range(n_guide):
-            iface.append(names.guide_patch(k))
-            angles.append(2 * math.pi * k / n_guide)
-        angles = np.array(angles)
-        self.interface_names = iface
-        self.interface_positions = np.column_stack(
-            (R * np.cos(angles), R * np.sin(angles), np.zeros(angles.size))
-        )
-        self._iface_angles = angles
-        self.interface_modes = self._modes_at(angles)
-        crack = cfg.cracks[0] if cfg.cracks else None
-        pocket = crack.pocket if crack else 0
-        side = -1 if (crack is None or crack.corner % 2 == 0) else 1
-        self.root_angles = np.array([ang[pocket] + side * half_w / R])
-        th = self.root_angles[0]
-        self.crack_normal = np.array([-math.sin(th), math.cos(th), 0.0])  # hoop direction
-        self.root_element_ids = np.arange(self.root_angles.size)
-        # residual (dropped) modes: none until select()
-        self._res = None
-
-    def _modes_at(self, theta: np.ndarray, orders=None, kinds=None, amp=None) -> np.ndarray:
-        n = self._orders if orders is None else orders
-        k = self._kinds if kinds is None else kinds
-        A = self._amp if amp is None else amp
-        phase = np.where(k == 0, 0.0, -math.pi / 2)  # sin n theta = cos(n theta - pi/2)
-        arg = n[None, :] * theta[:, None] + phase[None, :]
-        ur = A * np.cos(arg)
-        ut = -(A / n) * np.sin(arg)
-        c, s = np.cos(theta)[:, None], np.sin(theta)[:, None]
-        out = np.zeros((theta.size, 3, n.size))
-        out[:, 0, :] = ur * c - ut * s
-        out[:, 1, :] = ur * s + ut * c
-        return out
-
-    def planar_invariants(self) -> dict:
-        n = self.n_modes
-        G = np.zeros((n, n))
-        for i in range(n - 1):
-            if (
-                self._orders[i] == self._orders[i + 1]
-                and self._kinds[i] == 0
-                and self._kinds[i + 1] == 1
-            ):
-                order = self._orders[i]
-                g = 2 * order / (order**2 + 1)
-                G[i, i + 1], G[i + 1, i] = g, -g
-        return {"a": np.zeros(n), "P": np.eye(n), "G": G, "c": np.zeros(n)}
-
-    def _hoop_stress_modes(self, orders, kinds, amp) -> np.ndarray:
-        """(k_root, n) hoop bending stress [Pa] per unit modal coordinate."""
-        phase = np.where(kinds == 0, 0.0, -math.pi / 2)
-        th = self.root_angles
-        dk = (orders**2 - 1) * amp * np.cos(orders[None, :] * th[:, None] + phase[None, :])
-        return self._E * 0.5 * self._t * dk / self._R**2
-
-    def _voigt(self, sig: np.ndarray) -> np.ndarray:
-        th = self.root_angles
-        out = np.zeros((th.size, 6))
-        s, c = np.sin(th), np.cos(th)
-        out[:, 0], out[:, 1], out[:, 5] = sig * s**2, sig * c**2, -sig * s * c
-        return out
-
-    @property
-    def root_stress_modes(self) -> np.ndarray:
-        """(k, 6, n) Psi: the Voigt stress of each mode at the root."""
-        h = self._hoop_stress_modes(self._orders, self._kinds, self._amp)
-        return np.stack([self._voigt(h[:, k]) for k in range(self.n_modes)], axis=-1)
-
-    def root_stress(
-        self,
-        q: np.ndarray,
-        interface_forces: np.ndarray | None = None,
-        omega: float = 0.0,
-    ) -> np.ndarray:
-        """(k, 6) stress [Pa] at the crack-root element(s), Voigt (xx, yy, zz, yz, xz, xy):
-        Psi q + S_res f (the dropped modes' quasi-static response to the interface forces)."""
-        sig = self._hoop_stress_modes(self._orders, self._kinds, self._amp) @ np.asarray(q)
-        if interface_forces is not None and self._res is not None:
-            o, k, a = self._res
-            w2 = self._stiffness_of(o)
-            phi = self._modes_at(self._iface_angles, o, k, a)  # (r, 3, m)
-            qs = np.einsum("rcm,rc->m", phi, np.asarray(interface_forces, dtype=float)) / w2
-            sig = sig + self._hoop_stress_modes(o, k, a) @ qs
-        return self._voigt(sig)
-
-    def _stiffness_of(self, orders) -> np.ndarray:
-        w = self._w0 * orders * (orders**2 - 1) / np.sqrt(orders**2 + 1)
-        return w**2
-
-    def select(self, max_hz: float | None = None, count: int | None = None) -> SyntheticRingCage:
-        import copy
-
-        keep = np.arange(self.n_modes)
-        if max_hz is not None:
-            keep = keep[self.frequencies_hz[keep] <= max_hz]
-        if count is not None:
-            keep = keep[:count]
-        drop = np.setdiff1d(np.arange(self.n_modes), keep)
-        new = copy.copy(self)
-        for name in (
-            "frequencies_hz",
-            "modal_stiffness",
-            "modal_damping",
-            "_orders",
-            "_kinds",
-            "_amp",
-        ):
-            setattr(new, name, getattr(self, name)[keep])
-        if drop.size:
-            res = (self._orders[drop], self._kinds[drop], self._amp[drop])
-            if self._res is not None:
-                res = tuple(np.concatenate((a, b)) for a, b in zip(self._res, res, strict=True))
-            new._res = res
-        new.interface_modes = self.interface_modes[:, :, keep]
-        new.n_modes = keep.size
-        return new

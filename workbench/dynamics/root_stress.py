@@ -24,8 +24,15 @@ import time
 import numpy as np
 
 from workbench.contracts import RootStressSteps
+from workbench.dynamics import root_stress_kernel as rk
 from workbench.dynamics.laws._jit import njit
-from workbench.dynamics.root_stress_kernel import element_measures, functional_row, record_batch
+from workbench.dynamics.root_stress_kernel import (
+    VM_ROOT,
+    StepEvaluator,
+    element_measures,
+    functional_row,
+    record_batch,
+)
 from workbench.errors import ConfigError
 from workbench.fe.stress import von_mises
 
@@ -99,19 +106,6 @@ def stress_measures(sig: np.ndarray, normal: np.ndarray | None) -> tuple[float, 
     return float(vm), float(s1), float(op)
 
 
-def _von_mises_root() -> np.ndarray:
-    """M with vm(s)^2 = |M s|^2 for Voigt s (xx yy zz yz xz xy): the square root of
-    Q = [[1, -1/2, -1/2], [-1/2, 1, -1/2], [-1/2, -1/2, 1]] (+) 3 I (shears)."""
-    Q = np.zeros((6, 6))
-    Q[:3, :3] = [[1.0, -0.5, -0.5], [-0.5, 1.0, -0.5], [-0.5, -0.5, 1.0]]
-    Q[3:, 3:] = 3.0 * np.eye(3)
-    w, V = np.linalg.eigh(Q)
-    return (V * np.sqrt(np.clip(w, 0.0, None))) @ V.T
-
-
-_VM_ROOT = _von_mises_root()
-
-
 # Largest crack-root stress history (time x all root elements x 6 float64) kept in a dataset;
 # beyond it the history holds the hottest elements only (8822 elements x 5001 samples of a
 # 0.25 s run on the 1.5 mm mesh would be 2.1 GB).
@@ -131,7 +125,8 @@ class RootStressOperator:
 
     Built from the reduced cage's ``root_stress_modes`` (k, 6, n), ``root_stress_residual``
     (k, 6, r, 3) and ``root_stress_centrifugal_residual`` (k, 6) (``reduction.ReducedCage``);
-    ``None`` when the reduced cage does not hold them (then ``root_stress`` is called).
+    ``of`` gives ``None`` when the reduced cage has no matrix form of them (the contract's
+    ``None``; then ``root_stress`` is called).
     """
 
     def __init__(self, reduced):
@@ -145,16 +140,15 @@ class RootStressOperator:
         # von Mises is the seminorm vm(s) = |M s|_2 (M = Q^(1/2) of the quadratic form); the
         # bound of the per-step evaluation (root_stress_kernel) measures a change of x in the
         # units W_j = max_e |M B_e[:, j]|
-        MB = np.einsum("ij,kjm->kim", _VM_ROOT, self.B)
+        MB = np.einsum("ij,kjm->kim", VM_ROOT, self.B)
         col = np.sqrt(np.einsum("kim,kim->km", MB, MB))  # (k, m) |M B_e[:, j]|
         self.W = np.maximum(col.max(axis=0), 1e-300)
 
     @classmethod
     def of(cls, reduced):
-        if not all(
-            hasattr(reduced, a)
-            for a in ("root_stress_residual", "root_stress_centrifugal_residual")
-        ):
+        """The operator of a reduced cage, None when it has no matrix form of the residual
+        (``ReducedCageLike.root_stress_residual`` is None: ``root_stress`` is called)."""
+        if reduced.root_stress_residual is None or reduced.root_stress_centrifugal_residual is None:
             return None
         return cls(reduced)
 
@@ -193,10 +187,12 @@ class RootStressRecorder:
     per-revolution maximum (and its time) are exact over all root elements; at the other
     steps the value is the maximum over the candidates and the evaluated groups, a lower
     bound. The maximum principal and opening stress are taken over the same evaluated
-    elements. Without an operator (``reduced.root_stress`` only, e.g. ``SyntheticRingCage``)
+    elements. Without an operator (no matrix form, e.g. ``testing.SyntheticRingCage``)
     every step calls ``reduced.root_stress``. ``bound_options`` go to
     ``root_stress_kernel.StepEvaluator`` (group_size, groups_per_super, force_block,
-    reset_after); ``setup_s`` is the time of the first step (every element evaluated, the
+    reset_after). ``model``: a ``BearingModel``, or what the recorder reads of one:
+    ``layout``, ``interface_forces(t, y)``, ``compiled`` (None: no compiled kernel), ``cage``
+    and ``inner_omega(t)`` (with a kernel). ``setup_s`` is the time of the first step (every element evaluated, the
     bound's data), which ``integrate`` spends before its clock starts.
     """
 
@@ -211,8 +207,6 @@ class RootStressRecorder:
         functional: np.ndarray | None = None,
         **bound_options,
     ):
-        from workbench.dynamics.root_stress_kernel import StepEvaluator
-
         self.model, self.reduced = model, reduced
         self._sigma = reduced.root_stress
         self._normal = crack_normal_of(reduced)
@@ -266,7 +260,7 @@ class RootStressRecorder:
         if self.n_candidates < 1:
             raise ConfigError("n_candidates", n_candidates, "must be >= 1")
         if front is None:
-            front = getattr(reduced, "root_front_mask", None)
+            front = reduced.root_front_mask
         pool = np.ones(k, dtype=bool)
         if front is not None and k:
             front = np.asarray(front)
@@ -285,8 +279,7 @@ class RootStressRecorder:
         self._use_compiled = False  # forces from model.compiled (read at each step: integrate
         # refreshes the model, which builds a new CompiledModel)
         if self.operator is not None:
-            comp = getattr(model, "compiled", None)
-            cage = getattr(model, "cage", None)
+            comp, cage = model.compiled, model.cage
             rows = None
             if comp is not None and cage is not None:
                 # the compiled kernel's wall/patch force array, in its row order
@@ -321,13 +314,12 @@ class RootStressRecorder:
             return None
         return self._fast.candidates
 
-    def _count(self, which: str) -> int:
-        from workbench.dynamics import root_stress_kernel as rk
-
+    def _count(self, which: int) -> int:
+        """The kernel's counter ``which`` (``root_stress_kernel.CNT_*``)."""
         if self._fast is None:
             return 0
         self._flush()
-        return int(self._fast.cnt[getattr(rk, which)])
+        return int(self._fast.cnt[which])
 
     @property
     def full_evaluations(self) -> int:
@@ -337,16 +329,16 @@ class RootStressRecorder:
     @property
     def partial_evaluations(self) -> int:
         """Steps at which groups of elements outside the candidates were evaluated."""
-        return self._count("CNT_STEPS_WITH_GROUPS")
+        return self._count(rk.CNT_STEPS_WITH_GROUPS)
 
     @property
     def group_evaluations(self) -> int:
-        return self._count("CNT_GROUP_EVALUATIONS")
+        return self._count(rk.CNT_GROUP_EVALUATIONS)
 
     @property
     def off_front_maxima(self) -> int:
         """Steps whose maximum lay on an element outside the candidates."""
-        return self._count("CNT_OFF_CANDIDATES")
+        return self._count(rk.CNT_OFF_CANDIDATES)
 
     def stress(self, t: float, y: np.ndarray) -> np.ndarray:
         """(k, 6) root stress [Pa] of state y (Psi q + S_res f + omega^2 sigma_cf,res)."""
@@ -375,8 +367,6 @@ class RootStressRecorder:
         return np.array(sorted(idx))
 
     def _step_fast(self, t: float, y: np.ndarray, t_rec: float, angle: float) -> np.ndarray:
-        from workbench.dynamics import root_stress_kernel as rk
-
         ev = self._fast
         y = np.ascontiguousarray(y, dtype=float)
         if not y.flags.writeable:  # CVODE's read-only view: one numba specialisation only

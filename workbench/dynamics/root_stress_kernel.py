@@ -72,6 +72,21 @@ from workbench.dynamics.laws._jit import njit, njit_options
 # the products may be summed in any order (SIMD); nothing else relaxes IEEE semantics
 njit_sum = njit_options(fastmath={"reassoc", "contract"})
 
+
+def von_mises_root() -> np.ndarray:
+    """M with vm(s)^2 = |M s|^2 for Voigt s (xx yy zz yz xz xy): the square root of
+    Q = [[1, -1/2, -1/2], [-1/2, 1, -1/2], [-1/2, -1/2, 1]] (+) 3 I (shears)."""
+    Q = np.zeros((6, 6))
+    Q[:3, :3] = [[1.0, -0.5, -0.5], [-0.5, 1.0, -0.5], [-0.5, -0.5, 1.0]]
+    Q[3:, 3:] = 3.0 * np.eye(3)
+    w, V = np.linalg.eigh(Q)
+    return (V * np.sqrt(np.clip(w, 0.0, None))) @ V.T
+
+
+# owned here (the kernel module), used by ``root_stress.RootStressOperator`` too
+VM_ROOT = von_mises_root()
+
+
 # indices of the float state vector ``st`` of ``record_step``
 (
     ST_T,  # time of the step (recorded time: the run's time + t_offset)
@@ -683,9 +698,6 @@ class StepEvaluator:
         force_block: int = 1,
         reset_after: int | None = None,
     ):
-
-        from workbench.dynamics.root_stress import _VM_ROOT
-
         n, r = int(n_modes), operator.n_interfaces
         self.operator = operator
         if force_rows is None:
@@ -708,7 +720,7 @@ class StepEvaluator:
         self.subset = self.k > int(n_candidates)
         nb = self.bstart.size - 1
         if self.subset:
-            A = (_VM_ROOT @ self._Bp) / self.W
+            A = (VM_ROOT @ self._Bp) / self.W
             self._L = spectral_block_norms(A, self.bstart)
             del A
         else:

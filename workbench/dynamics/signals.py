@@ -64,7 +64,7 @@ def pocket_radial_displacement(q, cage) -> np.ndarray:
     radial unit vector n_j (``pocket_n``).
     """
     q = np.atleast_2d(np.asarray(q, dtype=float))
-    if not getattr(cage, "wall_modes", None) or q.shape[1] == 0:
+    if not cage.wall_modes or q.shape[1] == 0:  # a rigid CageBody: no wall modes
         return np.zeros((q.shape[0], len(cage.pocket_n)))
     Phi = 0.5 * (cage.wall_modes["plus"] + cage.wall_modes["minus"])  # (Z, 2, n)
     Phi_r = np.einsum("jc,jcn->jn", cage.pocket_n, Phi)  # (Z, n)

@@ -64,7 +64,7 @@ def steps_from_result(result, settle_s: float | None = None) -> tuple[RootStress
     samples. ``settle_s`` overrides the record's settle time (needed for the dense
     history, whose record has none: then it defaults to 0).
     """
-    steps = getattr(result, "root_stress_steps", None)
+    steps = result.root_stress_steps  # None: the run kept no per-step record
     if steps is not None:
         if settle_s is not None:
             steps = RootStressSteps(

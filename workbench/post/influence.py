@@ -64,7 +64,7 @@ def root_measures(reduced, sigma: np.ndarray) -> dict[str, float]:
     """Max over the root elements of von Mises, and the opening stress n.sigma.n of largest |.|
     (signed) with the reduced cage's crack normal (Pa)."""
     vm = float(np.max(von_mises(sigma)))
-    n = np.asarray(getattr(reduced, "crack_normal", np.zeros(3)), dtype=float)
+    n = np.asarray(reduced.crack_normal, dtype=float)
     if not np.any(n):
         return {"von_mises": vm, "opening": math.nan}
     s = sigma
@@ -92,10 +92,7 @@ def pocket_and_guide_influence(reduced, pocket: int) -> dict[str, dict[str, floa
             reduced,
             static_root_stress(reduced, unit_load(reduced, name, sign * tangential(pos[j]))),
         )
-    gi = getattr(reduced, "guide_patch_index", None)
-    guides = [] if gi is None else [int(k) for k in np.ravel(gi)]
-    if not guides:
-        guides = [k for k, nm in enumerate(names) if nm.startswith("guide")]
+    guides = [int(k) for k in np.ravel(reduced.guide_patch_index)]
     if guides:
         wall = pos[names.index(setnames.pocket_wall(pocket, "minus"))]
         wall2 = pos[names.index(setnames.pocket_wall(pocket, "plus"))]
@@ -105,7 +102,7 @@ def pocket_and_guide_influence(reduced, pocket: int) -> dict[str, dict[str, floa
         out["guide_radial"] = root_measures(
             reduced, static_root_stress(reduced, unit_load(reduced, names[k], radial(pos[k])))
         )
-    cf = getattr(reduced, "root_stress_centrifugal", None)
+    cf = reduced.root_stress_centrifugal  # None: not known (contracts.ReducedCageLike)
     if cf is not None:
         out["centrifugal_per_omega2"] = root_measures(reduced, np.asarray(cf, dtype=float))
     return out

@@ -70,7 +70,10 @@ def reduce_cached(
     """
     options.validate()
     folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    material = getattr(fe, "material", fe)
+    from workbench.config.model import Material
+
+    bare = isinstance(fe, Material)  # a Material alone: the FE model is built on a miss
+    material = fe if bare else fe.material
     key = reduced_key(mesh, material, options)
     path = folder / f"{key}.npz"
     t0 = time.perf_counter()
@@ -81,7 +84,7 @@ def reduce_cached(
         return red, True
     check_reduction_size(mesh, material, options)  # before the eigen-solver allocates
     clean_stale_temp_files(folder)
-    if not hasattr(fe, "K"):
+    if bare:
         from workbench.fe import FEModel
 
         fe = FEModel(mesh, material)

@@ -127,7 +127,7 @@ class ReducedCage:
                           maximum of the root stress lies among them; a cheaper per-step subset)
     guide_patch_angles    (g,) rad angle atan2(y, x) of the reference node of guide patch k
                           (``mesh.names.guide_patch(k)``, k = 0..g-1); guide_patch_areas (g,) m^2
-    Methods: ``root_stress(q, interface_forces=None, omega=0.0)``,
+    Methods: ``planar_invariants()``, ``root_stress(q, interface_forces=None, omega=0.0)``,
     ``recover_displacement(q, nodes=None, interface_forces=None, omega=0.0)``,
     ``stress_modes(element_ids)`` (needs the basis, kept in memory and saved
     beside the NPZ as ``<name>.basis.npy``), ``select(max_hz, count)``,
@@ -224,6 +224,18 @@ class ReducedCage:
         """(3, n, n): int rho phi_j x phi_k dV (the Adams I9 / Shabana S-bar_kl terms)."""
         C = self.modal_cross
         return np.stack([C[1, 2] - C[2, 1], C[2, 0] - C[0, 2], C[0, 1] - C[1, 0]])
+
+    def planar_invariants(self) -> dict[str, np.ndarray]:
+        """The planar inertia invariants of the floating-frame cage (``dynamics.flexible``):
+        a_k = int rho (s_x phi_kx + s_y phi_ky) dV, P_kl = int rho (phi_kx phi_lx + phi_ky
+        phi_ly) dV, G_kl = (int rho phi_k x phi_l dV)_z, c_l = (int rho s x phi_l dV)_z."""
+        mm, mc = np.asarray(self.modal_moment), np.asarray(self.modal_cross)
+        return {
+            "a": mm[0, 0] + mm[1, 1],
+            "P": mc[0, 0] + mc[1, 1],
+            "G": self.modal_cross_product()[2],
+            "c": np.asarray(self.modal_rotation_coupling)[2],
+        }
 
     @property
     def centrifugal_modal_force(self) -> np.ndarray:
@@ -730,9 +742,7 @@ def reduce_cage(mesh, fe, options=None, progress: bool = False) -> ReducedCage:
     )
     rigid_if = at_ref(cb.V[:, :6], cons.translation_index)
 
-    material = getattr(fe, "material", None)
-    E = float(getattr(material, "E", getattr(material, "youngs_modulus_mpa", 0) * 1e6))
-    nu = float(getattr(material, "nu", getattr(material, "poisson_ratio", 0.3)))
+    E, nu = float(fe.material.E), float(fe.material.nu)  # Pa, config.model.Material
     from workbench.fe.stress import element_stress_operator
 
     root = crack_root_elements(mesh, options.root_radius_mm * 1e-3)

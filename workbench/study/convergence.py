@@ -299,7 +299,7 @@ def simulate_runner(cfg, reduced, record: dict | None = None) -> Runner:
         res = simulate(cfg, reduced, **kw)
         settle = s.settle_s
         if settle is None:
-            own = getattr(res, "root_stress_steps", None)
+            own = res.root_stress_steps
             settle = max(DEFAULT_SETTLE_S, 0.0 if own is None else float(own.settle_s))
         steps, source = steps_from_result(res, settle)
         if record is not None:

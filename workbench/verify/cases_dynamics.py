@@ -185,7 +185,8 @@ def cage_angular_momentum(drop_coriolis: bool = False, **_) -> list[Check]:
     """
     from scipy.integrate import solve_ivp
 
-    from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+    from workbench.dynamics.flexible import cage_body_from_reduced
+    from workbench.testing import SyntheticRingCage
 
     cfg = _cfg()
     red = SyntheticRingCage(cfg, n_pairs=10, damping_ratio=0.0)
@@ -240,8 +241,9 @@ def frozen_modes_equal_rigid(mass_scale: float = 1.0, **_) -> list[Check]:
     press on pocket walls): max relative difference of every rigid-body derivative.
     ``mass_scale`` perturbs the flexible cage's mass (the case must then fail).
     """
-    from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+    from workbench.dynamics.flexible import cage_body_from_reduced
     from workbench.dynamics.model import BearingModel
+    from workbench.testing import SyntheticRingCage
 
     cfg = _cfg(gravity=True)
     rigid = BearingModel.from_config(cfg)

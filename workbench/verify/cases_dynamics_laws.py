@@ -178,12 +178,12 @@ def guide_film_on_the_bore(n_guide: int = 64, lumping: str = "pressure", **_) ->
     from scipy.integrate import quad
 
     from workbench.config import n1013
-    from workbench.dynamics.flexible import SyntheticRingCage
     from workbench.dynamics.laws.guidance import (
         guide_patch_forces,
         short_bearing_angular_pressure,
         short_bearing_guide,
     )
+    from workbench.testing import SyntheticRingCage
 
     cfg = n1013()
     ring = SyntheticRingCage(cfg, n_pairs=4, n_guide=n_guide)

@@ -50,7 +50,7 @@ def _synthetic_reduced():
     from workbench.config.reduction import ReductionOptions
     from workbench.fe import FEModel
     from workbench.reduction.reduced import reduce_cage
-    from workbench.reduction.synthetic import synthetic_cage
+    from workbench.testing import synthetic_cage
 
     mesh = synthetic_cage(n_pockets=6)
     fe = FEModel(mesh, brass_paper())
