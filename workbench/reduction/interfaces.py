@@ -182,7 +182,7 @@ def find_interfaces(mesh, options) -> list[InterfacePatch]:
         options.n_guide_patches,
         exclude,
         taken,
-        getattr(options, "guide_patch_region", "bore"),
+        options.guide_patch_region,
     )
     if not patches:
         raise ConfigError(
