@@ -41,7 +41,7 @@ def test_cage_body_needs_pocket_interfaces():
     red = SyntheticRingCage(cfg, n_pairs=2)
     red.interface_names = [f"guide_{k}" for k in range(len(red.interface_names))]
     with pytest.raises(ConfigError, match="interface_names"):
-        cage_body_from_reduced(red, cfg)
+        cage_body_from_reduced(red, cfg.cage.pocket_walls)
 
 
 def test_select_keeps_a_consistent_subset():
@@ -58,7 +58,7 @@ def test_pocket_reaction_opens_the_gap_through_the_modes():
     from workbench.dynamics.model import BearingModel
 
     cfg = n1013()
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg.cage.pocket_walls)
     model = BearingModel.from_config(cfg, cage=body)
     y, _ = model.quasi_static_state()
     lay = model.layout

@@ -68,7 +68,7 @@ def test_patch_forces_sum_to_the_film_force_and_load_the_thin_side(eps, eps_dot,
 
 def _model(cfg, **dyn):
     cfg = dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, **dyn))
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg.cage.pocket_walls)
     model = BearingModel.from_config(cfg, cage=body)
     return model
 

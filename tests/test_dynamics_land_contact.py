@@ -27,7 +27,7 @@ def _cfg(**dyn):
 
 
 def _flexible(cfg):
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg.cage.pocket_walls)
     return BearingModel.from_config(cfg, cage=body)
 
 

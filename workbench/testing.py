@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from workbench.contracts import REDUCED_CAGE_NAMES
-from workbench.dynamics.flexible import cage_mass_properties
+from workbench.dynamics.parameters import cage_mass_properties
 from workbench.errors import ConfigError
 from workbench.mesh import names
 from workbench.mesh.model import CrackFront, Mesh

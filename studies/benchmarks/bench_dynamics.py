@@ -38,7 +38,7 @@ def _model(cfg, reduced=None):
     from workbench.dynamics.flexible import cage_body_from_reduced
     from workbench.dynamics.model import BearingModel
 
-    cage = cage_body_from_reduced(reduced, cfg) if reduced is not None else None
+    cage = cage_body_from_reduced(reduced, cfg.cage.pocket_walls) if reduced is not None else None
     return BearingModel.from_config(cfg, cage=cage)
 
 

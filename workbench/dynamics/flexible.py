@@ -186,32 +186,23 @@ def _pocket_frame(n_pockets: int, pitch_radius: float):
     return ang, n, pitch_radius * n
 
 
-def cage_mass_properties(cfg) -> tuple[float, float]:
-    """Mass [kg] and polar moment of inertia about the axis [kg m^2] of the machined cage.
-
-    Ring rho pi/4 (Do^2 - Di^2) w minus Z rectangular pockets (length x width x radial
-    thickness); the pockets remove material at the mean radius, so
-    I = m_ring (Ro^2 + Ri^2)/2 - m_pockets (Ro^2 + Ri^2)/2 (thin-wall approximation).
-    """
-    c = cfg.cage
-    mm = 1e-3
-    rho = cfg.cage_material.rho
-    Ro, Ri, w = c.outer_diameter_mm * mm / 2, c.inner_diameter_mm * mm / 2, c.width_mm * mm
-    m_ring = rho * math.pi * (Ro**2 - Ri**2) * w
-    m_pockets = rho * c.n_pockets * c.pocket_length_mm * mm * c.pocket_width_mm * mm * (Ro - Ri)
-    m = m_ring - m_pockets
-    return m, m * (Ro**2 + Ri**2) / 2.0
-
-
-def rigid_cage_body(cfg) -> CageBody:
-    """Rigid cage from the geometry: pockets centred at 2 pi j / Z on the pitch circle."""
-    Z = cfg.bearing.n_rollers
-    m, inertia = cage_mass_properties(cfg)
-    r = cfg.bearing.pitch_diameter_mm * 1e-3 / 2
-    ang, n, centre = _pocket_frame(Z, r)
+def rigid_cage_body(
+    n_pockets: int,
+    pitch_radius: float,
+    pocket_half_width: float,
+    pocket_walls: str,
+    mass: float,
+    inertia: float,
+) -> CageBody:
+    """Rigid cage: pockets centred at 2 pi j / Z on the pitch circle (radius [m]), walls at
+    +-``pocket_half_width`` [m] (``pocket_walls`` "radial": planes through the axis at the
+    angle half_w / r, the FE geometry; "parallel": parallel to the centre line); ``mass``
+    [kg] and ``inertia`` [kg m^2] about the axis (``parameters.cage_mass_properties``)."""
+    r = pitch_radius
+    ang, n, centre = _pocket_frame(n_pockets, r)
     t = np.column_stack((-n[:, 1], n[:, 0]))
-    half_w = cfg.cage.pocket_width_mm * 1e-3 / 2
-    if cfg.cage.pocket_walls == "radial":  # walls at +-half_w / r from the centre line
+    half_w = pocket_half_width
+    if pocket_walls == "radial":  # walls at +-half_w / r from the centre line
         beta = half_w / r  # the FE wall angle (mesh.cage: width at the pitch circle)
         walls = {
             side: r * np.column_stack((np.cos(ang + sgn * beta), np.sin(ang + sgn * beta)))
@@ -219,12 +210,14 @@ def rigid_cage_body(cfg) -> CageBody:
         }
     else:
         walls = {"plus": centre + half_w * t, "minus": centre - half_w * t}
-    body = CageBody(mass=m, inertia=inertia, pocket_centre=centre, pocket_n=n, wall_positions=walls)
-    body.set_wall_planes(cfg.cage.pocket_walls)
+    body = CageBody(
+        mass=mass, inertia=inertia, pocket_centre=centre, pocket_n=n, wall_positions=walls
+    )
+    body.set_wall_planes(pocket_walls)
     return body
 
 
-def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
+def cage_body_from_reduced(reduced, pocket_walls: str = "radial") -> CageBody:
     """CageBody of a reduced cage (``contracts.ReducedCageLike``) in its mean-axis frame.
 
     Pocket-wall reference nodes ``pocket_{j}_wall_minus/plus``: positions relative to the
@@ -233,7 +226,8 @@ def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
     ``planar_invariants()``: for a ``ReducedCage`` from its volume integrals (Shabana 2020
     ch. 5), a_k = modal_moment[x,x,k] + modal_moment[y,y,k], P_kl = modal_cross[x,x,k,l] +
     modal_cross[y,y,k,l], G_kl = (int rho phi_k x phi_l dV)_z, c_l =
-    modal_rotation_coupling[z, l].
+    modal_rotation_coupling[z, l]. ``pocket_walls``: "radial" (the FE geometry) or
+    "parallel" (``DynamicsParameters.cage.pocket_walls``).
     """
     iface = list(reduced.interface_names)
     pos = np.asarray(reduced.interface_positions, dtype=float)
@@ -281,6 +275,6 @@ def cage_body_from_reduced(reduced, cfg=None) -> CageBody:
         n_interfaces=len(iface),
     )
     # the FE pocket walls: radial planes through the cage axis (at -com in this frame) unless
-    # the config says the pockets are milled with parallel walls
-    body.set_wall_planes(cfg.cage.pocket_walls if cfg is not None else "radial", axis=-com[:2])
+    # the pockets are milled with parallel walls (``cage.pocket_walls``, via the parameters)
+    body.set_wall_planes(pocket_walls, axis=-com[:2])
     return body

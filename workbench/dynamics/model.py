@@ -47,10 +47,6 @@ import numpy as np
 from workbench.dynamics.equilibrium import QuasiStaticStart
 from workbench.dynamics.flexible import CageBody, rigid_cage_body
 from workbench.dynamics.invariants import ModelInvariants
-from workbench.dynamics.laws.contact import (
-    HERTZ_LINE_EXPONENT,
-    bearing_contact_stiffnesses,
-)
 from workbench.dynamics.laws.drag import cage_drag_torque, roller_drag, roller_spin_drag_torque
 from workbench.dynamics.laws.guidance import (
     guide_patch_forces,
@@ -60,17 +56,16 @@ from workbench.dynamics.laws.guidance import (
     short_bearing_guide,
 )
 from workbench.dynamics.parameters import (
+    RPM,
     ContactLaws,
+    DynamicsParameters,
     basic_static_load_rating_cylindrical,
-    guide_contact_laws,
-    guide_land_layout,
-    ring_mass,
+    dynamics_parameters,
 )
 from workbench.dynamics.state import StateLayout
 from workbench.dynamics.tolerances import ModelStructure
-from workbench.errors import ConfigError
 
-RPM = 2.0 * math.pi / 60.0  # rad/s per r/min
+__all__ = ["RPM", "BearingModel", "basic_static_load_rating_cylindrical"]
 
 
 @dataclass
@@ -129,103 +124,26 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
     # ---------------------------------------------------------------- construction
     @classmethod
     def from_config(cls, cfg, cage: CageBody | None = None, **overrides) -> BearingModel:
-        """Build the model from a validated WorkbenchConfig (mm, MPa, r/min converted here)."""
-        b, c, op = cfg.bearing, cfg.cage, cfg.operating
-        opts = cfg.dynamics
-        mm = 1e-3
-        Dw, L = b.roller_diameter_mm * mm, b.roller_length_mm * mm
-        rho_s = cfg.ring_material.rho
-        Z = b.n_rollers
-        if b.radial_clearance_mm < 0:
-            raise ConfigError("bearing.radial_clearance_mm", b.radial_clearance_mm, "must be >= 0")
-        C0 = basic_static_load_rating_cylindrical(
-            Z, b.roller_length_mm, b.roller_diameter_mm, b.pitch_diameter_mm
-        )
-        if op.radial_load_n > C0:
-            raise ConfigError(
-                "operating.radial_load_n",
-                op.radial_load_n,
-                f"exceeds the basic static load rating C0r = {C0:.0f} N (ISO 76:2006) of this bearing",
+        """Build the model from a validated WorkbenchConfig: its SI parameter record
+        (``parameters.dynamics_parameters``, where mm, MPa, r/min are converted) ->
+        ``from_parameters``."""
+        return cls.from_parameters(dynamics_parameters(cfg), cage, **overrides)
+
+    @classmethod
+    def from_parameters(
+        cls, params: DynamicsParameters, cage: CageBody | None = None, **overrides
+    ) -> BearingModel:
+        """Build the model from the SI parameter record; ``cage``: a flexible cage body
+        (default: the rigid cage of ``params.cage``); ``overrides``: model fields to replace."""
+        p = params.cage
+        cage_body = (
+            cage
+            if cage is not None
+            else rigid_cage_body(
+                p.n_pockets, p.pitch_radius, p.pocket_half_width, p.pocket_walls, p.mass, p.inertia
             )
-        # race K from the configured law at the effective length; the roller (steel) on the
-        # brass pocket wall: the same K scaled by the contact moduli (laws.contact)
-        K = bearing_contact_stiffnesses(cfg)
-        L_eff, K_race, K_pocket = K["length_m"], K["inner"], K["pocket"]
-        n_lands, land_width = guide_land_layout(cfg)
-        laws = ContactLaws(
-            exponent=HERTZ_LINE_EXPONENT,
-            K_inner=K_race,
-            K_outer=K_race,
-            K_pocket=K_pocket,
-            damping_law=opts.contact_damping,
-            c_race=opts.contact_damping_race_ns_m,
-            c_pocket=opts.contact_damping_pocket_ns_m,
-            damping_ramp_m=opts.damping_ramp_m,
-            hc_alpha=opts.hunt_crossley_alpha_s_m,
-            traction_law=opts.traction_law,
-            mu_s=opts.mu_static,
-            mu_d=opts.mu_dynamic,
-            v_s=opts.v_static_m_s,
-            v_d=opts.v_dynamic_m_s,
-            ehl=(opts.ehl_a, opts.ehl_b_s_m, opts.ehl_c_s_m, opts.ehl_d),
-            ehl_srr=(opts.ehl_mu_limit, opts.ehl_initial_slope, opts.ehl_rolling_speed_floor_m_s),
-            eta=opts.oil_viscosity_pa_s,
-            guide_width=land_width,
-            n_lands=n_lands,
-            guide_clearance=c.guide_clearance_mm * mm,
-            guide_radius=c.guide_land_diameter_mm * mm / 2.0,
-            **guide_contact_laws(cfg, n_lands, land_width),
-            c_guide=opts.guide_contact_damping_ns_m,
-            drag=opts.drag_law != "none",
-            drag_cd=opts.drag_coefficient,
-            drag_density=opts.mixture_density_kg_m3,
-            eta_mixture=opts.mixture_viscosity_pa_s,
         )
-        m_r = rho_s * math.pi / 4.0 * Dw**2 * L
-        # ASSUMED: contact damping c = 2 zeta sqrt(k m_roller), zeta = 0.1, with k = dQ/ddelta
-        # at 1 kN (race) and 100 N (pocket). Damping ratios of lubricated (EHL) contacts of
-        # 0.05-0.15 are typical (Wijnant et al., Tribol. Int. 32 (1999) 695; Harris & Kotzalas
-        # 2007, Vol. 2 ch. 8 quote c = (0.25-2.5)e-5 k s for the contact damping).
-        zeta = 0.1
-        if laws.c_race == 0.0:
-            k1 = laws.exponent * K_race * (1000.0 / K_race) ** ((laws.exponent - 1) / laws.exponent)
-            laws.c_race = 2 * zeta * math.sqrt(k1 * m_r)
-        if laws.c_pocket == 0.0:
-            k1 = (
-                laws.exponent
-                * K_pocket
-                * (100.0 / K_pocket) ** ((laws.exponent - 1) / laws.exponent)
-            )
-            laws.c_pocket = 2 * zeta * math.sqrt(k1 * m_r)
-        width = b.width_mm * mm
-        cage_body = cage if cage is not None else rigid_cage_body(cfg)
-        load_dir = np.array([0.0, -1.0])
-        kw = dict(
-            n_rollers=Z,
-            roller_diameter=Dw,
-            roller_length=L_eff,
-            pitch_radius=b.pitch_diameter_mm * mm / 2.0,
-            inner_race_radius=b.inner_raceway_diameter_mm * mm / 2.0,
-            outer_race_radius=b.outer_raceway_diameter_mm * mm / 2.0,
-            clearance=b.radial_clearance_mm * mm,
-            pocket_clearance=(c.pocket_width_mm - b.roller_diameter_mm) * mm / 2.0,
-            roller_mass=m_r,
-            roller_inertia=m_r * Dw**2 / 8.0,
-            inner_mass=ring_mass(rho_s, b.inner_raceway_diameter_mm * mm, b.bore_mm * mm, width),
-            outer_mass=ring_mass(
-                rho_s, b.outer_diameter_mm * mm, b.outer_raceway_diameter_mm * mm, width
-            ),
-            support_stiffness=opts.housing_stiffness_n_m,
-            support_damping=opts.housing_damping_ns_m,
-            load=op.radial_load_n * load_dir,
-            inner_speed=op.inner_speed_rpm * RPM,
-            outer_speed=op.outer_speed_rpm * RPM,
-            speed_ramp_s=op.speed_ramp_s,
-            gravity=np.array([0.0, -9.81]) if opts.gravity else np.zeros(2),
-            laws=laws,
-            cage=cage_body,
-            static_capacity=C0,
-        )
+        kw = dict(params.model_fields(), cage=cage_body)
         kw.update(overrides)
         return cls(**kw)
 

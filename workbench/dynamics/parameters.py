@@ -1,11 +1,23 @@
-"""Parameters of the bearing model: ring masses, the static rating, the guide lands, the laws' set.
+"""The dynamics stage's door: the config read once into an SI parameter record.
 
-``ContactLaws`` holds no defaults of its own: ``BearingModel.from_config`` fills every field
-from ``DynamicsOptions`` (the one source of defaults, each with its source).
+``dynamics_parameters(cfg)`` is the one place where the dynamics reads the config: it
+converts every length, speed and modulus to SI (m, rad/s, Pa, N s/m) and returns a
+``DynamicsParameters``, from which ``BearingModel.from_parameters`` builds the model, the
+cage bodies (``flexible.rigid_cage_body``, ``flexible.cage_body_from_reduced``) take their
+numbers and ``results.SimulationResult`` its SI attributes. The laws
+(``workbench.dynamics.laws``) take numbers only. ``ContactLaws`` holds no defaults of its
+own: every field comes from ``DynamicsOptions`` (the one source of defaults, each with its
+source).
+
+A parameter's walk, e.g. the guide clearance: ``cfg.cage.guide_clearance_mm`` -> (here, x 1e-3)
+``DynamicsParameters.laws.guide_clearance`` [m] -> ``BearingModel.laws`` -> the guide law
+(``laws.guidance.short_bearing_guide``, the compiled kernel's parameter vector) and the
+result's ``guide_clearance_m`` attribute.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -14,6 +26,7 @@ import numpy as np
 from workbench.dynamics.laws.contact import (
     CONTACT_STIFFNESS,
     HERTZ_LINE_EXPONENT,
+    bearing_contact_stiffnesses,
     hertz_line_contact,
     hunt_crossley_contact,
     linear_ramp_damping,
@@ -21,14 +34,22 @@ from workbench.dynamics.laws.contact import (
 )
 from workbench.dynamics.laws.guidance import film_limit_eps
 from workbench.dynamics.laws.traction import ROLLING_SPEED_LAWS, TRACTION_LAWS
+from workbench.dynamics.quasistatic import check_static_capacity
 from workbench.dynamics.quasistatic import (
     static_load_rating_c0r as basic_static_load_rating_cylindrical,
 )
 from workbench.errors import ConfigError
 
+RPM = 2.0 * math.pi / 60.0  # rad/s per r/min
+MM = 1e-3  # m per mm
+
 __all__ = [
+    "CageParameters",
     "ContactLaws",
+    "DynamicsParameters",
     "basic_static_load_rating_cylindrical",
+    "cage_mass_properties",
+    "dynamics_parameters",
     "guide_contact_laws",
     "guide_land_layout",
     "ring_mass",
@@ -54,17 +75,20 @@ def guide_land_layout(cfg) -> tuple[int, float]:
     return 1, c.guide_land_width_mm * 1e-3
 
 
-def guide_contact_laws(cfg, n_lands: int, land_width: float) -> dict[str, float]:
+def guide_contact_laws(
+    opts, ring, cage, clearance: float, n_lands: int, land_width: float
+) -> dict[str, float]:
     """The cage-on-land closure of ``dynamics.guide_contact`` as ContactLaws fields.
 
-    "hertz": eps_max = 1 - Lambda_min sigma / C (``laws.guidance.film_limit_eps``); the
-    stiffness of the bore on the lands is ``n_lands`` line contacts of ``land_width`` with
-    the configured race law (Palmgren by default) scaled to E*(cage, ring materials) as the
-    roller-pocket contact, exponent 10/9; friction ``guide_contact_friction``.
-    "penalty": ``guide_eps_max``, the linear ``guide_contact_stiffness_n_m``, no friction.
-    Returns guide_eps_max, K_guide, guide_exponent, mu_guide.
+    ``opts`` the ``DynamicsOptions``, ``ring`` / ``cage`` the ring and cage materials,
+    ``clearance`` the guide clearance C [m]. "hertz": eps_max = 1 - Lambda_min sigma / C
+    (``laws.guidance.film_limit_eps``); the stiffness of the bore on the lands is
+    ``n_lands`` line contacts of ``land_width`` with the configured race law (Palmgren by
+    default) scaled to E*(cage, ring materials) as the roller-pocket contact, exponent
+    10/9; friction ``guide_contact_friction``. "penalty": ``guide_eps_max``, the linear
+    ``guide_contact_stiffness_n_m``, no friction. Returns guide_eps_max, K_guide,
+    guide_exponent, mu_guide.
     """
-    opts = cfg.dynamics
     if opts.guide_contact == "penalty":
         return dict(
             guide_eps_max=opts.guide_eps_max,
@@ -72,10 +96,9 @@ def guide_contact_laws(cfg, n_lands: int, land_width: float) -> dict[str, float]
             guide_exponent=1.0,
             mu_guide=0.0,
         )
-    C = cfg.cage.guide_clearance_mm * 1e-3
     try:
         eps_max = film_limit_eps(
-            C,
+            clearance,
             opts.guide_roughness_cage_um * 1e-6,
             opts.guide_roughness_land_um * 1e-6,
             opts.guide_film_parameter_min,
@@ -87,7 +110,6 @@ def guide_contact_laws(cfg, n_lands: int, land_width: float) -> dict[str, float]
             f"with the guide roughnesses gives {exc}",
         ) from None
     K_one = float(CONTACT_STIFFNESS[opts.contact_stiffness](land_width))
-    ring, cage = cfg.ring_material, cfg.cage_material
     K_land = float(scale_stiffness_to_materials(K_one, ring.E, ring.nu, cage.E, cage.nu))
     return dict(
         guide_eps_max=eps_max,
@@ -97,9 +119,26 @@ def guide_contact_laws(cfg, n_lands: int, land_width: float) -> dict[str, float]
     )
 
 
+def cage_mass_properties(cfg) -> tuple[float, float]:
+    """Mass [kg] and polar moment of inertia about the axis [kg m^2] of the machined cage.
+
+    Ring rho pi/4 (Do^2 - Di^2) w minus Z rectangular pockets (length x width x radial
+    thickness); the pockets remove material at the mean radius, so
+    I = m_ring (Ro^2 + Ri^2)/2 - m_pockets (Ro^2 + Ri^2)/2 (thin-wall approximation).
+    """
+    c = cfg.cage
+    mm = MM
+    rho = cfg.cage_material.rho
+    Ro, Ri, w = c.outer_diameter_mm * mm / 2, c.inner_diameter_mm * mm / 2, c.width_mm * mm
+    m_ring = rho * math.pi * (Ro**2 - Ri**2) * w
+    m_pockets = rho * c.n_pockets * c.pocket_length_mm * mm * c.pocket_width_mm * mm * (Ro - Ri)
+    m = m_ring - m_pockets
+    return m, m * (Ro**2 + Ri**2) / 2.0
+
+
 @dataclass
 class ContactLaws:
-    """Law parameters of the model (SI). No defaults here: ``BearingModel.from_config`` fills
+    """Law parameters of the model (SI). No defaults here: ``dynamics_parameters`` fills
     every field from ``DynamicsOptions`` (the one source of the defaults and their sources)."""
 
     exponent: float
@@ -168,3 +207,175 @@ class ContactLaws:
         if np.all(np.asarray(c) == 0.0):
             return Q
         return np.maximum(Q + linear_ramp_damping(delta, ddelta, c, self.damping_ramp_m), 0.0)
+
+
+@dataclass(frozen=True)
+class CageParameters:
+    """What the rigid cage body takes (``flexible.rigid_cage_body``), SI."""
+
+    n_pockets: int
+    pitch_radius: float  # m, the pocket centres' circle
+    pocket_half_width: float  # m, half the pocket width at the pitch circle
+    pocket_walls: str  # "radial" (the FE geometry) or "parallel" (``cage.pocket_walls``)
+    mass: float  # kg (``cage_mass_properties``)
+    inertia: float  # kg m^2 about the axis
+
+
+@dataclass(frozen=True)
+class DynamicsParameters:
+    """The dynamics stage's parameters, SI, read from the config once (``dynamics_parameters``).
+
+    The bearing fields are ``BearingModel``'s (same names and units); ``laws`` the contact,
+    traction, guidance and drag laws' parameters; ``cage`` the rigid cage body's;
+    ``modal_damping_ratio`` the zeta of the flexible cage's modes; ``pitch_diameter`` and
+    ``guide_clearance`` (= ``laws.guide_clearance``) for the result's SI attributes.
+    """
+
+    n_rollers: int
+    roller_diameter: float  # Dw (m)
+    roller_length: float  # effective contact length l_we (m)
+    pitch_radius: float  # m
+    pitch_diameter: float  # m
+    inner_race_radius: float
+    outer_race_radius: float
+    clearance: float  # diametral Pd (m)
+    pocket_clearance: float  # Cp (m), per side at the pitch circle
+    roller_mass: float
+    roller_inertia: float
+    inner_mass: float
+    outer_mass: float
+    support_stiffness: float
+    support_damping: float
+    load: np.ndarray  # (2,) N on the inner ring
+    inner_speed: float  # rad/s (after the ramp)
+    outer_speed: float
+    speed_ramp_s: float
+    gravity: np.ndarray  # (2,) m/s^2
+    static_capacity: float  # C0r (N, ISO 76)
+    laws: ContactLaws
+    cage: CageParameters
+    modal_damping_ratio: float
+
+    @property
+    def guide_clearance(self) -> float:
+        """The guide clearance C [m] (the one conversion from ``cage.guide_clearance_mm``)."""
+        return self.laws.guide_clearance
+
+    def model_fields(self) -> dict:
+        """The ``BearingModel`` fields of this record (the laws and arrays copies of their own,
+        so that a model that switches a law off or moves its load does not change the record)."""
+        names = {f.name for f in dataclasses.fields(self)} - {"cage", "pitch_diameter"}
+        names -= {"modal_damping_ratio"}
+        out = {n: getattr(self, n) for n in names}
+        out["laws"] = dataclasses.replace(self.laws)
+        out["load"], out["gravity"] = np.array(self.load), np.array(self.gravity)
+        return out
+
+
+def dynamics_parameters(cfg) -> DynamicsParameters:
+    """The dynamics parameters of a validated WorkbenchConfig in SI (mm, MPa, r/min converted
+    here, once). ``ConfigError`` for a negative clearance or a radial load above C0r."""
+    b, c, op = cfg.bearing, cfg.cage, cfg.operating
+    opts = cfg.dynamics
+    mm = MM
+    Dw, L = b.roller_diameter_mm * mm, b.roller_length_mm * mm
+    rho_s = cfg.ring_material.rho
+    Z = b.n_rollers
+    if b.radial_clearance_mm < 0:
+        raise ConfigError("bearing.radial_clearance_mm", b.radial_clearance_mm, "must be >= 0")
+    C0 = check_static_capacity(cfg)  # ConfigError above C0r (ISO 76)
+    # race K from the configured law at the effective length; the roller (steel) on the
+    # brass pocket wall: the same K scaled by the contact moduli (laws.contact)
+    ring, cage_material = cfg.ring_material, cfg.cage_material
+    K = bearing_contact_stiffnesses(
+        opts.contact_stiffness,
+        L,
+        opts.effective_length_ratio,
+        ring.E,
+        ring.nu,
+        cage_material.E,
+        cage_material.nu,
+    )
+    L_eff, K_race, K_pocket = K["length_m"], K["inner"], K["pocket"]
+    n_lands, land_width = guide_land_layout(cfg)
+    guide_clearance = c.guide_clearance_mm * mm
+    laws = ContactLaws(
+        exponent=HERTZ_LINE_EXPONENT,
+        K_inner=K_race,
+        K_outer=K_race,
+        K_pocket=K_pocket,
+        damping_law=opts.contact_damping,
+        c_race=opts.contact_damping_race_ns_m,
+        c_pocket=opts.contact_damping_pocket_ns_m,
+        damping_ramp_m=opts.damping_ramp_m,
+        hc_alpha=opts.hunt_crossley_alpha_s_m,
+        traction_law=opts.traction_law,
+        mu_s=opts.mu_static,
+        mu_d=opts.mu_dynamic,
+        v_s=opts.v_static_m_s,
+        v_d=opts.v_dynamic_m_s,
+        ehl=(opts.ehl_a, opts.ehl_b_s_m, opts.ehl_c_s_m, opts.ehl_d),
+        ehl_srr=(opts.ehl_mu_limit, opts.ehl_initial_slope, opts.ehl_rolling_speed_floor_m_s),
+        eta=opts.oil_viscosity_pa_s,
+        guide_width=land_width,
+        n_lands=n_lands,
+        guide_clearance=guide_clearance,
+        guide_radius=c.guide_land_diameter_mm * mm / 2.0,
+        **guide_contact_laws(opts, ring, cage_material, guide_clearance, n_lands, land_width),
+        c_guide=opts.guide_contact_damping_ns_m,
+        drag=opts.drag_law != "none",
+        drag_cd=opts.drag_coefficient,
+        drag_density=opts.mixture_density_kg_m3,
+        eta_mixture=opts.mixture_viscosity_pa_s,
+    )
+    m_r = rho_s * math.pi / 4.0 * Dw**2 * L
+    # ASSUMED: contact damping c = 2 zeta sqrt(k m_roller), zeta = 0.1, with k = dQ/ddelta
+    # at 1 kN (race) and 100 N (pocket). Damping ratios of lubricated (EHL) contacts of
+    # 0.05-0.15 are typical (Wijnant et al., Tribol. Int. 32 (1999) 695; Harris & Kotzalas
+    # 2007, Vol. 2 ch. 8 quote c = (0.25-2.5)e-5 k s for the contact damping).
+    zeta = 0.1
+    if laws.c_race == 0.0:
+        k1 = laws.exponent * K_race * (1000.0 / K_race) ** ((laws.exponent - 1) / laws.exponent)
+        laws.c_race = 2 * zeta * math.sqrt(k1 * m_r)
+    if laws.c_pocket == 0.0:
+        k1 = laws.exponent * K_pocket * (100.0 / K_pocket) ** ((laws.exponent - 1) / laws.exponent)
+        laws.c_pocket = 2 * zeta * math.sqrt(k1 * m_r)
+    width = b.width_mm * mm
+    pitch_radius = b.pitch_diameter_mm * mm / 2.0
+    cage_mass, cage_inertia = cage_mass_properties(cfg)
+    load_dir = np.array([0.0, -1.0])
+    return DynamicsParameters(
+        n_rollers=Z,
+        roller_diameter=Dw,
+        roller_length=L_eff,
+        pitch_radius=pitch_radius,
+        pitch_diameter=b.pitch_diameter_mm * mm,
+        inner_race_radius=b.inner_raceway_diameter_mm * mm / 2.0,
+        outer_race_radius=b.outer_raceway_diameter_mm * mm / 2.0,
+        clearance=b.radial_clearance_mm * mm,
+        pocket_clearance=(c.pocket_width_mm - b.roller_diameter_mm) * mm / 2.0,
+        roller_mass=m_r,
+        roller_inertia=m_r * Dw**2 / 8.0,
+        inner_mass=ring_mass(rho_s, b.inner_raceway_diameter_mm * mm, b.bore_mm * mm, width),
+        outer_mass=ring_mass(
+            rho_s, b.outer_diameter_mm * mm, b.outer_raceway_diameter_mm * mm, width
+        ),
+        support_stiffness=opts.housing_stiffness_n_m,
+        support_damping=opts.housing_damping_ns_m,
+        load=op.radial_load_n * load_dir,
+        inner_speed=op.inner_speed_rpm * RPM,
+        outer_speed=op.outer_speed_rpm * RPM,
+        speed_ramp_s=op.speed_ramp_s,
+        gravity=np.array([0.0, -9.81]) if opts.gravity else np.zeros(2),
+        static_capacity=C0,
+        laws=laws,
+        cage=CageParameters(
+            n_pockets=Z,
+            pitch_radius=pitch_radius,
+            pocket_half_width=c.pocket_width_mm * mm / 2,
+            pocket_walls=c.pocket_walls,
+            mass=cage_mass,
+            inertia=cage_inertia,
+        ),
+        modal_damping_ratio=opts.modal_damping_ratio,
+    )

@@ -315,7 +315,16 @@ def load_distribution_from_config(
     cage speed. ``phase``: angle of roller 0 from the load line [rad].
     """
     check_static_capacity(cfg)
-    K = bearing_contact_stiffnesses(cfg)
+    b, opts, ring, cage = cfg.bearing, cfg.dynamics, cfg.ring_material, cfg.cage_material
+    K = bearing_contact_stiffnesses(
+        opts.contact_stiffness,
+        b.roller_length_mm * 1e-3,
+        opts.effective_length_ratio,
+        ring.E,
+        ring.nu,
+        cage.E,
+        cage.nu,
+    )
     Fc = roller_centrifugal_force(cfg) if centrifugal else 0.0
     return load_distribution(
         cfg.operating.radial_load_n,

@@ -132,11 +132,12 @@ class SimulationResult:
         return res
 
     @classmethod
-    def from_dataset(cls, ds: xr.Dataset, cfg=None, cage=None) -> SimulationResult:
+    def from_dataset(cls, ds: xr.Dataset, cfg=None, cage=None, parameters=None) -> SimulationResult:
         """Wrap a dataset already in this schema (``simulate.simulation_dataset`` writes it).
 
-        ``cfg`` fills the attributes the derived figures need; ``cage`` (a CageBody) adds
-        ``cage_radial_displacement`` from the modal coordinates.
+        ``cfg`` fills the attributes the derived figures need (its SI ones from
+        ``parameters``, the ``DynamicsParameters`` of ``cfg`` the run used, when given);
+        ``cage`` (a CageBody) adds ``cage_radial_displacement`` from the modal coordinates.
         """
         from workbench import __version__
 
@@ -146,7 +147,7 @@ class SimulationResult:
         a.setdefault("workbench_version", __version__)
         res = cls(ds)
         if cfg is not None:
-            res.attach_config(cfg)
+            res.attach_config(cfg, parameters)
         if cage is not None and "modal_q" in ds and "cage_radial_displacement" not in ds:
             res.dataset["cage_radial_displacement"] = xr.Variable(
                 ("time", "roller"),
@@ -155,20 +156,23 @@ class SimulationResult:
             )
         return res
 
-    def attach_config(self, cfg) -> SimulationResult:
-        """Set the attributes that come from the config (speeds, Dw, dm, clearance, hash, JSON)."""
+    def attach_config(self, cfg, parameters=None) -> SimulationResult:
+        """Set the attributes that come from the config (speeds, Dw, dm, clearance, hash, JSON);
+        the SI lengths from its ``DynamicsParameters`` (``parameters``, else built here)."""
         from workbench.config import asdict_clean, config_hash
+        from workbench.dynamics.parameters import dynamics_parameters
 
-        b, op = cfg.bearing, cfg.operating
+        p = dynamics_parameters(cfg) if parameters is None else parameters
+        op = cfg.operating
         self.dataset.attrs.update(
             config_hash=config_hash(cfg),
             config_json=json.dumps(asdict_clean(cfg), sort_keys=True),
-            n_rollers=b.n_rollers,
+            n_rollers=p.n_rollers,
             inner_speed_rpm=float(op.inner_speed_rpm),
             outer_speed_rpm=float(op.outer_speed_rpm),
-            roller_diameter_m=b.roller_diameter_mm * 1e-3,
-            pitch_diameter_m=b.pitch_diameter_mm * 1e-3,
-            guide_clearance_m=cfg.cage.guide_clearance_mm * 1e-3,
+            roller_diameter_m=p.roller_diameter,
+            pitch_diameter_m=p.pitch_diameter,
+            guide_clearance_m=p.guide_clearance,
             steady_fraction=float(cfg.dynamics.steady_fraction),
         )
         slips = self.roller_slip_ratios()

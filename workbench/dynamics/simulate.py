@@ -17,6 +17,7 @@ import numpy as np
 from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.integrate import integrate
 from workbench.dynamics.model import BearingModel
+from workbench.dynamics.parameters import DynamicsParameters, dynamics_parameters
 from workbench.dynamics.root_stress import RootStressRecorder
 from workbench.dynamics.start import (
     flexible_start,
@@ -30,17 +31,28 @@ from workbench.errors import ConfigError
 def build_model(
     cfg, reduced=None, rigid_cage: bool = False, damping_ratio: float | None = None
 ) -> BearingModel:
-    """The BearingModel of ``cfg``; flexible cage from ``reduced`` unless ``rigid_cage``.
+    """The BearingModel of ``cfg`` (its ``dynamics_parameters``, read once); flexible cage
+    from ``reduced`` unless ``rigid_cage`` (``model_of_parameters``)."""
+    return model_of_parameters(dynamics_parameters(cfg), reduced, rigid_cage, damping_ratio)
 
-    ``damping_ratio``: modal damping ratio zeta of every kept mode, D = diag(2 zeta omega)
-    (default ``cfg.dynamics.modal_damping_ratio``; the reduction's own value is replaced).
+
+def model_of_parameters(
+    params: DynamicsParameters,
+    reduced=None,
+    rigid_cage: bool = False,
+    damping_ratio: float | None = None,
+) -> BearingModel:
+    """The BearingModel of the SI record ``params``; flexible cage from ``reduced`` unless
+    ``rigid_cage``. ``damping_ratio``: modal damping ratio zeta of every kept mode,
+    D = diag(2 zeta omega) (default ``params.modal_damping_ratio``, i.e.
+    ``dynamics.modal_damping_ratio``; the reduction's own value is replaced).
     """
     cage = None
     if reduced is not None and not rigid_cage:
-        cage = cage_body_from_reduced(reduced, cfg)
-        zeta = cfg.dynamics.modal_damping_ratio if damping_ratio is None else damping_ratio
+        cage = cage_body_from_reduced(reduced, params.cage.pocket_walls)
+        zeta = params.modal_damping_ratio if damping_ratio is None else damping_ratio
         cage.modal_damping = 2.0 * zeta * np.sqrt(cage.modal_stiffness)
-    return BearingModel.from_config(cfg, cage=cage)
+    return BearingModel.from_parameters(params, cage=cage)
 
 
 _DETAIL_KEYS = {
@@ -236,7 +248,8 @@ def simulate(
     method = method or opts.method
     rate = output_rate_hz or opts.output_rate_hz
     rtol = rtol or opts.rtol
-    model = build_model(cfg, reduced, rigid_cage, damping)
+    params = dynamics_parameters(cfg)  # the config read once, SI from here on
+    model = model_of_parameters(params, reduced, rigid_cage, damping)
     wall = time.perf_counter()
     y0, _ = model.quasi_static_state(cage_on_film=True)
     y0 = perturb_orbit_angles(model.layout, y0, *realisation_of(opts))
@@ -274,7 +287,7 @@ def simulate(
     attrs = {"config_hash": h, "warmup_s": warmup_s}
     if flexible:
         attrs["modal_damping_ratio"] = float(
-            opts.modal_damping_ratio if damping is None else damping
+            params.modal_damping_ratio if damping is None else damping
         )
         attrs["modes_cutoff_hz"] = float(max_hz) if max_hz is not None else 0.0
     ds = simulation_dataset(model, res, recorder, attrs)
@@ -286,10 +299,10 @@ def simulate(
         # modal coordinates in the basis of the ReducedCage the caller passed (the dropped,
         # higher modes are zero: their quasi-static part is in root_stress, not in modal_q)
         ds = _to_full_basis(ds, kept, full.n_modes)
-        cage = cage_body_from_reduced(full, cfg)
+        cage = cage_body_from_reduced(full, params.cage.pocket_walls)
     from workbench.dynamics.results import SimulationResult
 
-    return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage)
+    return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage, parameters=params)
 
 
 def _with_peaks(ds, model, reduced, res, recorder, atol, method):

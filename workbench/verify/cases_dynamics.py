@@ -190,7 +190,7 @@ def cage_angular_momentum(drop_coriolis: bool = False, **_) -> list[Check]:
 
     cfg = _cfg()
     red = SyntheticRingCage(cfg, n_pairs=10, damping_ratio=0.0)
-    body = cage_body_from_reduced(red, cfg)
+    body = cage_body_from_reduced(red, cfg.cage.pocket_walls)
     n = body.n_modes
     eq_body = copy.deepcopy(body)
     if drop_coriolis:
@@ -247,7 +247,7 @@ def frozen_modes_equal_rigid(mass_scale: float = 1.0, **_) -> list[Check]:
 
     cfg = _cfg(gravity=True)
     rigid = BearingModel.from_config(cfg)
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg.cage.pocket_walls)
     body.mass *= mass_scale
     flex = BearingModel.from_config(cfg, cage=body)
     flex.freeze_modes = True

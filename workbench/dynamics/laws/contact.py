@@ -151,21 +151,28 @@ CONTACT_STIFFNESS = {
 }
 
 
-def bearing_contact_stiffnesses(cfg) -> dict[str, float]:
-    """Contact stiffnesses [N/m^(10/9)] of a bearing config: inner, outer, pocket, series.
+def bearing_contact_stiffnesses(
+    law: str,
+    roller_length: float,
+    effective_length_ratio: float,
+    E_ring: float,
+    nu_ring: float,
+    E_cage: float,
+    nu_cage: float,
+) -> dict[str, float]:
+    """Contact stiffnesses [N/m^(10/9)] of a bearing: inner, outer, pocket, series.
 
-    Roller-race K from the law named ``cfg.dynamics.contact_stiffness`` for the
-    effective length l_we = ``effective_length_ratio`` * roller length (Palmgren's
-    and ISO/TS 16281's K do not depend on the race curvature, so K_inner = K_outer);
-    roller-pocket K: the same law scaled to the cage/roller materials' reduced
-    modulus (``scale_stiffness_to_materials``); ``series``: inner and outer in
-    series (``series_stiffness``), the K_n of the quasi-static load distribution.
+    Roller-race K from the law named ``law`` (``CONTACT_STIFFNESS``) for the effective
+    length l_we = ``effective_length_ratio`` * ``roller_length`` [m] (Palmgren's and
+    ISO/TS 16281's K do not depend on the race curvature, so K_inner = K_outer);
+    roller-pocket K: the same law scaled to the cage/roller materials' reduced modulus
+    (``scale_stiffness_to_materials``; E [Pa], nu of the ring (roller) and the cage);
+    ``series``: inner and outer in series (``series_stiffness``), the K_n of the
+    quasi-static load distribution; ``length_m``: l_we.
     """
-    b, opts = cfg.bearing, cfg.dynamics
-    length = b.roller_length_mm * 1e-3 * opts.effective_length_ratio
-    K_race = float(CONTACT_STIFFNESS[opts.contact_stiffness](length))
-    ring, cage = cfg.ring_material, cfg.cage_material
-    K_pocket = float(scale_stiffness_to_materials(K_race, ring.E, ring.nu, cage.E, cage.nu))
+    length = roller_length * effective_length_ratio
+    K_race = float(CONTACT_STIFFNESS[law](length))
+    K_pocket = float(scale_stiffness_to_materials(K_race, E_ring, nu_ring, E_cage, nu_cage))
     return {
         "inner": K_race,
         "outer": K_race,
