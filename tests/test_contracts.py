@@ -14,7 +14,12 @@ from workbench.config.reduction import ReductionOptions
 from workbench.contracts import REDUCED_CAGE_NAMES, ReducedCageLike
 from workbench.fe import FEModel
 from workbench.reduction import reduce_cage
-from workbench.testing import SyntheticRingCage, missing_contract_names, synthetic_cage
+from workbench.testing import (
+    SyntheticRingCage,
+    TwoModeCage,
+    missing_contract_names,
+    synthetic_cage,
+)
 
 PACKAGE = Path(__file__).resolve().parents[1] / "workbench"
 # the modules that receive a reduced cage through the contract (a ReducedCage or the double)
@@ -41,14 +46,19 @@ def test_the_contract_names_what_the_protocol_declares():
     assert len(REDUCED_CAGE_NAMES) == len(set(REDUCED_CAGE_NAMES)) >= 20
 
 
-@pytest.mark.parametrize("which", ["reduced", "reduced_selected", "ring", "ring_selected"])
-def test_real_class_and_double_implement_the_whole_contract(which, reduced, ring):
+DOUBLES = ["reduced", "reduced_selected", "ring", "ring_selected", "two_mode", "two_mode_selected"]
+
+
+@pytest.mark.parametrize("which", DOUBLES)
+def test_real_class_and_doubles_implement_the_whole_contract(which, reduced, ring):
     obj = {
-        "reduced": reduced,
-        "reduced_selected": reduced.select(count=4),
-        "ring": ring,
-        "ring_selected": ring.select(count=3),
-    }[which]
+        "reduced": lambda: reduced,
+        "reduced_selected": lambda: reduced.select(count=4),
+        "ring": lambda: ring,
+        "ring_selected": lambda: ring.select(count=3),
+        "two_mode": TwoModeCage,
+        "two_mode_selected": lambda: TwoModeCage().select(count=1),
+    }[which]()
     assert missing_contract_names(obj) == []
     assert isinstance(obj, ReducedCageLike)
     inv = obj.planar_invariants()

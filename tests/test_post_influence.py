@@ -14,34 +14,11 @@ from workbench.post.influence import (
     static_root_stress,
     unit_load,
 )
-
-
-class _TwoModeCage:
-    """Two elastic modes, two interfaces, one root element, no residual: sigma = Psi q_s with
-    q_s,k = phi_k . f / omega_k^2 (hand numbers below)."""
-
-    interface_names = ["pocket_0_wall_minus", "pocket_0_wall_plus", "guide_0"]
-    interface_positions = np.array([[0.04, -0.004, 0.0], [0.04, 0.004, 0.0], [0.043, 0.0, 0.0]])
-    modal_stiffness = np.array([4.0, 25.0])
-    crack_normal = np.array([1.0, 0.0, 0.0])
-    guide_patch_index = np.array([2])  # the rows of guide_0, guide_1, ...
-    root_stress_centrifugal = None  # not known
-
-    def __init__(self):
-        m = np.zeros((3, 3, 2))
-        m[0, 1, 0] = 2.0  # mode 0: wall_minus moves 2 m/q in y
-        m[1, 1, 1] = 5.0  # mode 1: wall_plus moves 5 m/q in y
-        m[2, 0, :] = [1.0, 1.0]
-        self.interface_modes = m
-        self.root_stress_modes = np.zeros((1, 6, 2))
-        self.root_stress_modes[0, 0] = [100.0, 1000.0]  # sigma_xx per unit q
-
-    def root_stress(self, q, interface_forces=None, omega=0.0):
-        return self.root_stress_modes @ q
+from workbench.testing import TwoModeCage
 
 
 def test_static_root_stress_hand_numbers():
-    cage = _TwoModeCage()
+    cage = TwoModeCage()
     f = unit_load(cage, "pocket_0_wall_minus", [0.0, -3.0, 0.0])  # 1 N in -y
     # q0 = 2 * (-1) / 4 = -0.5, q1 = 0: sigma_xx = -50 Pa
     s = static_root_stress(cage, f)
@@ -62,6 +39,18 @@ def test_static_root_stress_hand_numbers():
         unit_load(cage, "pocket_9_wall_minus", [1, 0, 0])
     with pytest.raises(ConfigError, match="interface_forces"):
         static_root_stress(cage, np.zeros((2, 3)))
+
+
+def test_a_dropped_mode_keeps_the_static_stress_in_the_residual():
+    # guide_0 radial 1 N: Psi q_s = 100/4 + 1000/25 = 65 Pa with both modes; with mode 1
+    # dropped, 25 Pa from the kept mode and 40 Pa from S_res (mode acceleration)
+    cage = TwoModeCage()
+    f = unit_load(cage, "guide_0", [1.0, 0.0, 0.0])
+    one = cage.select(count=1)
+    assert one.n_modes == 1
+    assert static_root_stress(cage, f)[0, 0] == pytest.approx(65.0)
+    assert static_root_stress(one, f)[0, 0] == pytest.approx(65.0)
+    assert one.root_stress(np.array([0.25]))[0, 0] == pytest.approx(25.0)  # Psi q alone
 
 
 @pytest.mark.slow

@@ -6,6 +6,9 @@ Used by the tests, the verification cases and the benchmarks, never by the stage
     A reduced cage (the whole ``contracts.ReducedCageLike``) built by hand: the cage as a
     thin ring with its inextensional bending modes, so that the dynamics can run, and be
     checked against closed forms, without a mesh or a reduction.
+``TwoModeCage``
+    A reduced cage (the whole contract) of two modes, three interfaces and one root element
+    with hand numbers, for hand calculations of static influence coefficients.
 ``synthetic_cage``
     A structured tetrahedral cage (ring with radial-walled pockets) with the mesher's set
     names, for tests and verification cases of the reduction that must not depend on gmsh.
@@ -228,6 +231,97 @@ class SyntheticRingCage:
             new._res = res
         new.interface_modes = self.interface_modes[:, :, keep]
         new.n_modes = keep.size
+        return new
+
+
+# -------------------------------------------------------------- a two-mode hand-number cage
+class TwoModeCage:
+    """Two elastic modes, three interfaces, one root element, no residual until ``select``:
+    sigma = Psi q, and a static load f gives q_s,k = phi_k . f / omega_k^2 (hand numbers).
+
+    Interfaces ``pocket_0_wall_minus`` / ``_plus`` at (40, -+4, 0) mm and ``guide_0`` at
+    (43, 0, 0) mm; omega^2 = (4, 25); mode 0 moves the minus wall 2 m/q in y, mode 1 the plus
+    wall 5 m/q in y, both move ``guide_0`` 1 m/q in x; Psi_xx = (100, 1000) Pa/q at the root,
+    crack normal x. Mass properties are unit placeholders and the planar invariants the
+    mean-axis in-plane ones (a = c = 0, P = I, G = 0): a cage for statics, not for the dynamics.
+    ``select`` moves the dropped modes into S_res = sum psi_k phi_k^T / omega_k^2 (mode
+    acceleration), so that the static stress stays exact.
+    """
+
+    def __init__(self):
+        self.mass = 1.0
+        self.center_of_mass = np.zeros(3)
+        self.inertia = np.eye(3)
+        self.interface_names = ["pocket_0_wall_minus", "pocket_0_wall_plus", "guide_0"]
+        self.interface_positions = np.array(
+            [[0.04, -0.004, 0.0], [0.04, 0.004, 0.0], [0.043, 0.0, 0.0]]
+        )
+        self.modal_stiffness = np.array([4.0, 25.0])
+        self.frequencies_hz = np.sqrt(self.modal_stiffness) / (2 * math.pi)
+        self.modal_damping = np.zeros(2)
+        m = np.zeros((3, 3, 2))
+        m[0, 1, 0] = 2.0  # mode 0: wall_minus moves 2 m/q in y
+        m[1, 1, 1] = 5.0  # mode 1: wall_plus moves 5 m/q in y
+        m[2, 0, :] = [1.0, 1.0]
+        self.interface_modes = m
+        self.root_element_ids = np.array([0])
+        self.root_front_mask = np.array([True])
+        self.root_stress_modes = np.zeros((1, 6, 2))
+        self.root_stress_modes[0, 0] = [100.0, 1000.0]  # sigma_xx per unit q
+        self.crack_normal = np.array([1.0, 0.0, 0.0])
+        self.root_stress_residual = None  # none until select() drops a mode
+        self.root_stress_centrifugal_residual = None
+        self.root_stress_centrifugal = None  # not known
+        self.recovery_nodes = np.zeros(0, dtype=np.int64)
+
+    @property
+    def n_modes(self) -> int:
+        return int(self.modal_stiffness.size)
+
+    @property
+    def guide_patch_index(self) -> np.ndarray:
+        return np.array([2])
+
+    def planar_invariants(self) -> dict[str, np.ndarray]:
+        n = self.n_modes
+        return {"a": np.zeros(n), "P": np.eye(n), "G": np.zeros((n, n)), "c": np.zeros(n)}
+
+    def root_stress(self, q, interface_forces=None, omega=0.0) -> np.ndarray:
+        sig = self.root_stress_modes @ np.asarray(q, dtype=float)
+        if interface_forces is not None and self.root_stress_residual is not None:
+            f = np.asarray(interface_forces, dtype=float)
+            sig = sig + np.einsum("ecpd,pd->ec", self.root_stress_residual, f)
+        return sig
+
+    def recover_displacement(self, q, nodes=None, interface_forces=None, omega=0.0) -> np.ndarray:
+        if nodes is not None and np.size(nodes):
+            raise ConfigError("nodes", np.ravel(nodes)[:5].tolist(), "the cage has no mesh nodes")
+        return np.zeros((0, 3) + np.shape(q)[1:])
+
+    def recovery_operator(self, dtype=np.float64) -> np.ndarray:
+        return np.zeros((0, self.n_modes + 3 * len(self.interface_names) + 1), dtype=dtype)
+
+    def select(self, max_hz: float | None = None, count: int | None = None) -> TwoModeCage:
+        keep = np.arange(self.n_modes)
+        if max_hz is not None:
+            keep = keep[self.frequencies_hz[keep] <= max_hz]
+        if count is not None:
+            keep = keep[:count]
+        drop = np.setdiff1d(np.arange(self.n_modes), keep)
+        new = copy.copy(self)
+        res = np.einsum(
+            "eck,pdk->ecpd",
+            self.root_stress_modes[..., drop] / self.modal_stiffness[drop],
+            self.interface_modes[..., drop],
+        )
+        if self.root_stress_residual is not None:
+            res = res + self.root_stress_residual
+        new.root_stress_residual = res
+        new.root_stress_centrifugal_residual = np.zeros(res.shape[:2])
+        for name in ("modal_stiffness", "frequencies_hz", "modal_damping"):
+            setattr(new, name, getattr(self, name)[keep])
+        new.interface_modes = self.interface_modes[..., keep]
+        new.root_stress_modes = self.root_stress_modes[..., keep]
         return new
 
 
