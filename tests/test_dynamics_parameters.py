@@ -36,6 +36,14 @@ def test_the_record_holds_the_config_in_si():
     assert p.cage.n_pockets == cfg.bearing.n_rollers
     assert p.cage.pocket_half_width == pytest.approx(cfg.cage.pocket_width_mm * 0.5e-3)
     assert p.modal_damping_ratio == cfg.dynamics.modal_damping_ratio
+    assert (p.run.duration_s, p.run.method, p.run.rtol) == (
+        cfg.dynamics.duration_s,
+        cfg.dynamics.method,
+        cfg.dynamics.rtol,
+    )
+    shaken = _with(cfg, "dynamics", initial_orbit_perturbation_urad=3.0, realisation_seed=7)
+    assert dynamics_parameters(shaken).run.orbit_perturbation_rad == pytest.approx(3e-6)
+    assert dynamics_parameters(shaken).run.realisation_seed == 7
 
 
 def test_the_guide_clearance_reaches_the_law_the_model_and_the_result_from_the_record():
@@ -105,3 +113,7 @@ def test_the_config_stops_at_the_door():
     assert len(hits) == 1 and hits[0].startswith("parameters.py:"), hits
     for path in sorted((DYNAMICS / "laws").glob("*.py")) + [DYNAMICS / "flexible.py"]:
         assert "cfg" not in path.read_text(), path.name
+    # simulate takes every option from the record, none from cfg.dynamics
+    assert "cfg.dynamics." not in (DYNAMICS / "simulate.py").read_text().replace(
+        "``cfg.dynamics", ""
+    )

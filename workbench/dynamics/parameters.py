@@ -38,6 +38,7 @@ from workbench.dynamics.quasistatic import check_static_capacity
 from workbench.dynamics.quasistatic import (
     static_load_rating_c0r as basic_static_load_rating_cylindrical,
 )
+from workbench.dynamics.start import realisation_of
 from workbench.errors import ConfigError
 
 RPM = 2.0 * math.pi / 60.0  # rad/s per r/min
@@ -47,6 +48,7 @@ __all__ = [
     "CageParameters",
     "ContactLaws",
     "DynamicsParameters",
+    "RunParameters",
     "basic_static_load_rating_cylindrical",
     "cage_mass_properties",
     "dynamics_parameters",
@@ -222,13 +224,37 @@ class CageParameters:
 
 
 @dataclass(frozen=True)
+class RunParameters:
+    """How a run is integrated and recorded (``DynamicsOptions``' run fields, SI, same names):
+    the modes kept, the durations, the integrator and its tolerances (the ``atol_*`` names of
+    ``tolerances.ModelStructure.atol_from_options``), the start's perturbation."""
+
+    modes_cutoff_hz: float
+    max_modes: int
+    duration_s: float
+    warmup_s: float
+    method: str
+    output_rate_hz: float
+    rtol: float
+    max_step_s: float
+    atol_displacement_m: float
+    atol_velocity_m_s: float
+    atol_angle_rad: float
+    atol_angular_speed_rad_s: float
+    atol_modal: float
+    orbit_perturbation_rad: float  # amplitude of the initial orbit-angle perturbation
+    realisation_seed: int
+
+
+@dataclass(frozen=True)
 class DynamicsParameters:
     """The dynamics stage's parameters, SI, read from the config once (``dynamics_parameters``).
 
     The bearing fields are ``BearingModel``'s (same names and units); ``laws`` the contact,
     traction, guidance and drag laws' parameters; ``cage`` the rigid cage body's;
-    ``modal_damping_ratio`` the zeta of the flexible cage's modes; ``pitch_diameter`` and
-    ``guide_clearance`` (= ``laws.guide_clearance``) for the result's SI attributes.
+    ``modal_damping_ratio`` the zeta of the flexible cage's modes; ``run`` how the run is
+    integrated; ``pitch_diameter`` and ``guide_clearance`` (= ``laws.guide_clearance``) for
+    the result's SI attributes.
     """
 
     n_rollers: int
@@ -255,6 +281,7 @@ class DynamicsParameters:
     laws: ContactLaws
     cage: CageParameters
     modal_damping_ratio: float
+    run: RunParameters
 
     @property
     def guide_clearance(self) -> float:
@@ -265,7 +292,7 @@ class DynamicsParameters:
         """The ``BearingModel`` fields of this record (the laws and arrays copies of their own,
         so that a model that switches a law off or moves its load does not change the record)."""
         names = {f.name for f in dataclasses.fields(self)} - {"cage", "pitch_diameter"}
-        names -= {"modal_damping_ratio"}
+        names -= {"modal_damping_ratio", "run"}
         out = {n: getattr(self, n) for n in names}
         out["laws"] = dataclasses.replace(self.laws)
         out["load"], out["gravity"] = np.array(self.load), np.array(self.gravity)
@@ -344,6 +371,7 @@ def dynamics_parameters(cfg) -> DynamicsParameters:
     pitch_radius = b.pitch_diameter_mm * mm / 2.0
     cage_mass, cage_inertia = cage_mass_properties(cfg)
     load_dir = np.array([0.0, -1.0])
+    orbit_amplitude, seed = realisation_of(opts)
     return DynamicsParameters(
         n_rollers=Z,
         roller_diameter=Dw,
@@ -378,4 +406,21 @@ def dynamics_parameters(cfg) -> DynamicsParameters:
             inertia=cage_inertia,
         ),
         modal_damping_ratio=opts.modal_damping_ratio,
+        run=RunParameters(
+            modes_cutoff_hz=opts.modes_cutoff_hz,
+            max_modes=opts.max_modes,
+            duration_s=opts.duration_s,
+            warmup_s=opts.warmup_s,
+            method=opts.method,
+            output_rate_hz=opts.output_rate_hz,
+            rtol=opts.rtol,
+            max_step_s=opts.max_step_s,
+            atol_displacement_m=opts.atol_displacement_m,
+            atol_velocity_m_s=opts.atol_velocity_m_s,
+            atol_angle_rad=opts.atol_angle_rad,
+            atol_angular_speed_rad_s=opts.atol_angular_speed_rad_s,
+            atol_modal=opts.atol_modal,
+            orbit_perturbation_rad=orbit_amplitude,
+            realisation_seed=seed,
+        ),
     )

@@ -22,7 +22,6 @@ from workbench.dynamics.root_stress import RootStressRecorder
 from workbench.dynamics.start import (
     flexible_start,
     perturb_orbit_angles,
-    realisation_of,
     warm_up,
 )
 from workbench.errors import ConfigError
@@ -207,7 +206,8 @@ def simulate(
     """Run the bearing dynamics of ``cfg`` and return a ``SimulationResult``.
 
     duration_s, method, rtol, output_rate_hz, damping (modal damping ratio), warmup_s (rigid
-    warm-up before the flexible cage is switched on) default to ``cfg.dynamics``. With
+    warm-up before the flexible cage is switched on) default to ``cfg.dynamics`` (read once,
+    with the rest of the config, into ``parameters.dynamics_parameters(cfg)``). With
     ``reduced`` (a ReducedCage) the cage is flexible: it starts from its quasi-static
     deformation (``start.flexible_start``) and the crack-root stress is evaluated at every
     accepted integrator step (``root_stress.RootStressRecorder``). Modes kept: those below
@@ -221,15 +221,16 @@ def simulate(
     ``SIFOperator.restricted(reduced.recovery_nodes)``, joined by the study pipeline):
     recorded at every accepted step beside the root stress (``step_front_K``).
     """
-    opts = cfg.dynamics
+    params = dynamics_parameters(cfg)  # the config read once, SI from here on
+    run = params.run
     full = reduced
     kept = None
     if reduced is not None and not rigid_cage:
         if n_modes is None and max_hz is None:
-            if opts.modes_cutoff_hz > 0:
-                max_hz = opts.modes_cutoff_hz
+            if run.modes_cutoff_hz > 0:
+                max_hz = run.modes_cutoff_hz
             else:
-                n_modes = opts.max_modes
+                n_modes = run.max_modes
         if n_modes is not None and n_modes < 1:
             raise ConfigError("n_modes", n_modes, "must be >= 1")
         if (n_modes is not None and n_modes < reduced.n_modes) or max_hz is not None:
@@ -237,27 +238,26 @@ def simulate(
             if reduced.n_modes < 1:
                 raise ConfigError("modes_cutoff_hz", max_hz, "keeps no elastic mode: raise it")
             kept = _kept_modes(full, reduced)
-    duration_s = float(duration_s if duration_s is not None else opts.duration_s)
+    duration_s = float(duration_s if duration_s is not None else run.duration_s)
     if not duration_s > 0:
         raise ConfigError("duration_s", duration_s, "must be positive")
-    warmup_s = float(opts.warmup_s if warmup_s is None else warmup_s)
+    warmup_s = float(run.warmup_s if warmup_s is None else warmup_s)
     if not (np.isfinite(warmup_s) and warmup_s >= 0):
         raise ConfigError("warmup_s", warmup_s, "must be a non-negative number of seconds")
     if damping is not None and not (np.isfinite(damping) and 0 <= damping < 1):
         raise ConfigError("damping", damping, "must lie in [0, 1)")
-    method = method or opts.method
-    rate = output_rate_hz or opts.output_rate_hz
-    rtol = rtol or opts.rtol
-    params = dynamics_parameters(cfg)  # the config read once, SI from here on
+    method = method or run.method
+    rate = output_rate_hz or run.output_rate_hz
+    rtol = rtol or run.rtol
     model = model_of_parameters(params, reduced, rigid_cage, damping)
     wall = time.perf_counter()
     y0, _ = model.quasi_static_state(cage_on_film=True)
-    y0 = perturb_orbit_angles(model.layout, y0, *realisation_of(opts))
+    y0 = perturb_orbit_angles(model.layout, y0, run.orbit_perturbation_rad, run.realisation_seed)
     common = dict(
         method=method,
         rtol=rtol,
-        atol=model.atol_from_options(opts),
-        max_step=opts.max_step_s or np.inf,
+        atol=model.atol_from_options(run),  # the atol_* fields of DynamicsOptions
+        max_step=run.max_step_s or np.inf,
     )
     t_start, y0 = warm_up(model, y0, warmup_s, **common)
     flexible = model.layout.n_modes > 0
