@@ -8,8 +8,9 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.errors import ConfigError
+from workbench.testing import SyntheticRingCage
 from workbench.verify.core import assert_case, run_case
 
 
@@ -40,7 +41,7 @@ def test_cage_body_needs_pocket_interfaces():
     red = SyntheticRingCage(cfg, n_pairs=2)
     red.interface_names = [f"guide_{k}" for k in range(len(red.interface_names))]
     with pytest.raises(ConfigError, match="interface_names"):
-        cage_body_from_reduced(red, cfg)
+        cage_body_from_reduced(red, cfg.cage.pocket_walls)
 
 
 def test_select_keeps_a_consistent_subset():
@@ -57,7 +58,7 @@ def test_pocket_reaction_opens_the_gap_through_the_modes():
     from workbench.dynamics.model import BearingModel
 
     cfg = n1013()
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=10), cfg.cage.pocket_walls)
     model = BearingModel.from_config(cfg, cage=body)
     y, _ = model.quasi_static_state()
     lay = model.layout

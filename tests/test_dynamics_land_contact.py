@@ -15,9 +15,10 @@ import numpy as np
 import pytest
 
 from workbench.config import n1013
-from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
+from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.model import BearingModel
 from workbench.errors import ConfigError
+from workbench.testing import SyntheticRingCage
 
 
 def _cfg(**dyn):
@@ -26,7 +27,7 @@ def _cfg(**dyn):
 
 
 def _flexible(cfg):
-    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg)
+    body = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=4), cfg.cage.pocket_walls)
     return BearingModel.from_config(cfg, cage=body)
 
 

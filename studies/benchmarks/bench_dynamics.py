@@ -38,7 +38,7 @@ def _model(cfg, reduced=None):
     from workbench.dynamics.flexible import cage_body_from_reduced
     from workbench.dynamics.model import BearingModel
 
-    cage = cage_body_from_reduced(reduced, cfg) if reduced is not None else None
+    cage = cage_body_from_reduced(reduced, cfg.cage.pocket_walls) if reduced is not None else None
     return BearingModel.from_config(cfg, cage=cage)
 
 
@@ -147,7 +147,7 @@ def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
 
 def main(argv=None) -> None:
     from workbench.config import n1013
-    from workbench.dynamics.flexible import SyntheticRingCage
+    from workbench.testing import SyntheticRingCage
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument(

@@ -17,11 +17,11 @@ import numpy as np
 from workbench.dynamics.flexible import cage_body_from_reduced
 from workbench.dynamics.integrate import integrate
 from workbench.dynamics.model import BearingModel
+from workbench.dynamics.parameters import DynamicsParameters, dynamics_parameters
 from workbench.dynamics.root_stress import RootStressRecorder
 from workbench.dynamics.start import (
     flexible_start,
     perturb_orbit_angles,
-    realisation_of,
     warm_up,
 )
 from workbench.errors import ConfigError
@@ -30,17 +30,28 @@ from workbench.errors import ConfigError
 def build_model(
     cfg, reduced=None, rigid_cage: bool = False, damping_ratio: float | None = None
 ) -> BearingModel:
-    """The BearingModel of ``cfg``; flexible cage from ``reduced`` unless ``rigid_cage``.
+    """The BearingModel of ``cfg`` (its ``dynamics_parameters``, read once); flexible cage
+    from ``reduced`` unless ``rigid_cage`` (``model_of_parameters``)."""
+    return model_of_parameters(dynamics_parameters(cfg), reduced, rigid_cage, damping_ratio)
 
-    ``damping_ratio``: modal damping ratio zeta of every kept mode, D = diag(2 zeta omega)
-    (default ``cfg.dynamics.modal_damping_ratio``; the reduction's own value is replaced).
+
+def model_of_parameters(
+    params: DynamicsParameters,
+    reduced=None,
+    rigid_cage: bool = False,
+    damping_ratio: float | None = None,
+) -> BearingModel:
+    """The BearingModel of the SI record ``params``; flexible cage from ``reduced`` unless
+    ``rigid_cage``. ``damping_ratio``: modal damping ratio zeta of every kept mode,
+    D = diag(2 zeta omega) (default ``params.modal_damping_ratio``, i.e.
+    ``dynamics.modal_damping_ratio``; the reduction's own value is replaced).
     """
     cage = None
     if reduced is not None and not rigid_cage:
-        cage = cage_body_from_reduced(reduced, cfg)
-        zeta = cfg.dynamics.modal_damping_ratio if damping_ratio is None else damping_ratio
+        cage = cage_body_from_reduced(reduced, params.cage.pocket_walls)
+        zeta = params.modal_damping_ratio if damping_ratio is None else damping_ratio
         cage.modal_damping = 2.0 * zeta * np.sqrt(cage.modal_stiffness)
-    return BearingModel.from_config(cfg, cage=cage)
+    return BearingModel.from_parameters(params, cage=cage)
 
 
 _DETAIL_KEYS = {
@@ -195,7 +206,8 @@ def simulate(
     """Run the bearing dynamics of ``cfg`` and return a ``SimulationResult``.
 
     duration_s, method, rtol, output_rate_hz, damping (modal damping ratio), warmup_s (rigid
-    warm-up before the flexible cage is switched on) default to ``cfg.dynamics``. With
+    warm-up before the flexible cage is switched on) default to ``cfg.dynamics`` (read once,
+    with the rest of the config, into ``parameters.dynamics_parameters(cfg)``). With
     ``reduced`` (a ReducedCage) the cage is flexible: it starts from its quasi-static
     deformation (``start.flexible_start``) and the crack-root stress is evaluated at every
     accepted integrator step (``root_stress.RootStressRecorder``). Modes kept: those below
@@ -209,15 +221,16 @@ def simulate(
     ``SIFOperator.restricted(reduced.recovery_nodes)``, joined by the study pipeline):
     recorded at every accepted step beside the root stress (``step_front_K``).
     """
-    opts = cfg.dynamics
+    params = dynamics_parameters(cfg)  # the config read once, SI from here on
+    run = params.run
     full = reduced
     kept = None
     if reduced is not None and not rigid_cage:
         if n_modes is None and max_hz is None:
-            if opts.modes_cutoff_hz > 0:
-                max_hz = opts.modes_cutoff_hz
+            if run.modes_cutoff_hz > 0:
+                max_hz = run.modes_cutoff_hz
             else:
-                n_modes = opts.max_modes
+                n_modes = run.max_modes
         if n_modes is not None and n_modes < 1:
             raise ConfigError("n_modes", n_modes, "must be >= 1")
         if (n_modes is not None and n_modes < reduced.n_modes) or max_hz is not None:
@@ -225,26 +238,26 @@ def simulate(
             if reduced.n_modes < 1:
                 raise ConfigError("modes_cutoff_hz", max_hz, "keeps no elastic mode: raise it")
             kept = _kept_modes(full, reduced)
-    duration_s = float(duration_s if duration_s is not None else opts.duration_s)
+    duration_s = float(duration_s if duration_s is not None else run.duration_s)
     if not duration_s > 0:
         raise ConfigError("duration_s", duration_s, "must be positive")
-    warmup_s = float(opts.warmup_s if warmup_s is None else warmup_s)
+    warmup_s = float(run.warmup_s if warmup_s is None else warmup_s)
     if not (np.isfinite(warmup_s) and warmup_s >= 0):
         raise ConfigError("warmup_s", warmup_s, "must be a non-negative number of seconds")
     if damping is not None and not (np.isfinite(damping) and 0 <= damping < 1):
         raise ConfigError("damping", damping, "must lie in [0, 1)")
-    method = method or opts.method
-    rate = output_rate_hz or opts.output_rate_hz
-    rtol = rtol or opts.rtol
-    model = build_model(cfg, reduced, rigid_cage, damping)
+    method = method or run.method
+    rate = output_rate_hz or run.output_rate_hz
+    rtol = rtol or run.rtol
+    model = model_of_parameters(params, reduced, rigid_cage, damping)
     wall = time.perf_counter()
     y0, _ = model.quasi_static_state(cage_on_film=True)
-    y0 = perturb_orbit_angles(model.layout, y0, *realisation_of(opts))
+    y0 = perturb_orbit_angles(model.layout, y0, run.orbit_perturbation_rad, run.realisation_seed)
     common = dict(
         method=method,
         rtol=rtol,
-        atol=model.atol_from_options(opts),
-        max_step=opts.max_step_s or np.inf,
+        atol=model.atol_from_options(run),  # the atol_* fields of DynamicsOptions
+        max_step=run.max_step_s or np.inf,
     )
     t_start, y0 = warm_up(model, y0, warmup_s, **common)
     flexible = model.layout.n_modes > 0
@@ -274,7 +287,7 @@ def simulate(
     attrs = {"config_hash": h, "warmup_s": warmup_s}
     if flexible:
         attrs["modal_damping_ratio"] = float(
-            opts.modal_damping_ratio if damping is None else damping
+            params.modal_damping_ratio if damping is None else damping
         )
         attrs["modes_cutoff_hz"] = float(max_hz) if max_hz is not None else 0.0
     ds = simulation_dataset(model, res, recorder, attrs)
@@ -286,10 +299,10 @@ def simulate(
         # modal coordinates in the basis of the ReducedCage the caller passed (the dropped,
         # higher modes are zero: their quasi-static part is in root_stress, not in modal_q)
         ds = _to_full_basis(ds, kept, full.n_modes)
-        cage = cage_body_from_reduced(full, cfg)
+        cage = cage_body_from_reduced(full, params.cage.pocket_walls)
     from workbench.dynamics.results import SimulationResult
 
-    return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage)
+    return SimulationResult.from_dataset(ds, cfg=cfg, cage=cage, parameters=params)
 
 
 def _with_peaks(ds, model, reduced, res, recorder, atol, method):
