@@ -83,7 +83,6 @@ KNOWN_TODAY: frozenset[tuple] = frozenset(
         ("command", "workbench.study.convergence", "workbench.mesh.cli"),  # config_from_args
         ("command", "workbench.study.report", "workbench.config.cli"),  # PRESET_SOURCES
         # rule 3, circles: (rule, the modules of the circle, sorted)
-        ("circle", ("workbench.dynamics.root_stress", "workbench.dynamics.root_stress_kernel")),
         ("circle", ("workbench.study.report", "workbench.study.study")),
     }
 )
