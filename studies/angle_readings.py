@@ -164,7 +164,7 @@ def main(argv=None) -> int:
     p.add_argument("--json", action="store_true")
     p.add_argument("--output", default=None, help="results folder")
     args = p.parse_args(argv)
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     out = run(args.size, args.front_size, args.angles, args.readings)
     folder = Path(args.output or ROOT / "results" / f"angle_readings_{args.size:g}mm")

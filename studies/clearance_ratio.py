@@ -90,7 +90,7 @@ def main(argv=None) -> int:
     p.add_argument("--results", default="results")
     p.add_argument("--json", action="store_true")
     a = p.parse_args(argv)
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
     from workbench.study import load_study
     from workbench.study.runner import run_study
 

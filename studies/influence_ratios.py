@@ -80,7 +80,7 @@ def main(argv=None) -> int:
         "--output", default=None, help="JSON file (default results/influence_ratios_<size>mm.json)"
     )
     args = p.parse_args(argv)
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     paper = paper_sigma()
     rows = {name: influence_of(case_config(args.size, ov)) for name, ov in CASES.items()}

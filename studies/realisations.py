@@ -77,8 +77,9 @@ def realisations(
     jobs: int = 1,
     only: list[str] | None = None,
 ) -> dict:
-    from workbench.config.core import atomic_write_text, read_toml_file
+    from workbench.config.core import read_toml_file
     from workbench.errors import ConfigError
+    from workbench.storage import atomic_write_text
     from workbench.study import load_study
     from workbench.study.variants import variant_study
 

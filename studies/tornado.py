@@ -101,9 +101,10 @@ def tornado(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from workbench.config.core import atomic_write_text, read_toml_file
+    from workbench.config.core import read_toml_file
     from workbench.errors import ConfigError
     from workbench.post.plots import plot_tornado, tornado_order
+    from workbench.storage import atomic_write_text
     from workbench.study.variants import variant_study
 
     data = read_toml_file(Path(config), "tornado")

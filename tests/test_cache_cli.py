@@ -8,8 +8,8 @@ import time
 
 import pytest
 
-from workbench.caches import cache_folders, cache_info, prune_caches
 from workbench.cli import main
+from workbench.storage.caches import cache_folders, cache_info, prune_caches
 
 DAY = 86400.0
 
@@ -143,7 +143,7 @@ def test_prune_never_follows_links_or_leaves_the_cache(root, tmp_path):
 
 def test_a_file_rewritten_after_the_scan_is_kept(root, monkeypatch):
     """A writer that replaces an entry between the scan and the removal wins."""
-    import workbench.caches as caches
+    import workbench.storage.caches as caches
 
     base, now, files = root
     real_select = caches.select_for_pruning
@@ -182,7 +182,7 @@ def test_cli_info_and_prune_json_and_refusals(root, capsys):
 
 
 def test_a_folder_that_refuses_removal_is_reported_and_the_others_pruned(root, monkeypatch, capsys):
-    import workbench.caches as caches
+    import workbench.storage.caches as caches
 
     base, now, files = root
     real = caches.tempfile.mkdtemp

@@ -6,9 +6,9 @@ import json
 
 import pytest
 
-from workbench.caches import cache_info
 from workbench.cli import main
 from workbench.reduction.synthetic import synthetic_cage
+from workbench.storage import cache_info
 
 
 @pytest.fixture()

@@ -20,7 +20,7 @@ import pytest
 
 from workbench.config.model import n1013
 from workbench.errors import CacheError
-from workbench.integrity import (
+from workbench.storage import (
     broken_case_files,
     checksum_path,
     clean_stale_temp_files,
@@ -205,7 +205,7 @@ def test_stale_temp_files_are_removed_young_ones_kept(tmp_path):
 
 
 def test_failed_atomic_write_leaves_no_temp_file(tmp_path, monkeypatch):
-    from workbench.config import core
+    from workbench.storage import atomic as core
 
     def boom(fd):
         raise OSError(28, "No space left on device")

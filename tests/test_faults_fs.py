@@ -115,7 +115,7 @@ def test_cache_folder_that_is_a_file(tmp_path, capsys, monkeypatch):
 
 
 def test_enospc_in_a_cache_write_names_the_file(tmp_path, capsys, monkeypatch):
-    from workbench.config import core
+    from workbench.storage import atomic as core
 
     monkeypatch.setenv("WORKBENCH_CACHE", str(tmp_path))
 
@@ -230,7 +230,7 @@ def test_write_parameters_into_a_non_markdown_file_is_refused(tmp_path, capsys):
 
 
 def test_os_error_line_names_errno_and_path():
-    from workbench.guards import os_error_line
+    from workbench.storage import os_error_line
 
     line = os_error_line(NotADirectoryError(errno.ENOTDIR, "Not a directory", "/a/file/x"))
     assert "ENOTDIR" in line and "/a/file/x" in line and "\n" not in line

@@ -217,8 +217,8 @@ def test_mesh_estimate_within_a_factor_two_of_gmsh(monkeypatch):
     from dataclasses import replace
 
     from workbench.config.model import n1013
-    from workbench.guards import estimate_mesh_tets
     from workbench.mesh.cache import build_cage_mesh
+    from workbench.mesh.limits import estimate_mesh_tets
 
     cfg = n1013()
     cfg = replace(cfg, mesh=replace(cfg.mesh, size_mm=3.0, crack_front_size_mm=0.3))
@@ -231,7 +231,7 @@ def test_mesh_estimate_within_a_factor_two_of_gmsh(monkeypatch):
 
 
 def test_reduction_guard_counts_modes_and_time():
-    from workbench.guards import check_reduction_size, shell_mode_count, weyl_mode_count
+    from workbench.reduction.limits import check_reduction_size, shell_mode_count, weyl_mode_count
 
     brass = type("M", (), {"E": 1.06e11, "nu": 0.324, "rho": 8545.0})()
     # Weyl N ~ f^3 and the shell count ~ f: both grow with the cutoff
@@ -294,7 +294,7 @@ def test_rigid_mode_count_is_warned(capsys):
 
 @pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)])
 def test_files_follow_the_umask(tmp_path, umask, mode):
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     old = os.umask(umask)
     try:
@@ -332,7 +332,7 @@ def test_case_labels_become_plain_folder_names():
 
 def test_require_inside_refuses_a_symlink_out(tmp_path):
     from workbench.errors import ConfigError
-    from workbench.guards import require_inside
+    from workbench.storage import require_inside
 
     (tmp_path / "results").mkdir()
     (tmp_path / "results" / "link").symlink_to(tmp_path)

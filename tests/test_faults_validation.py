@@ -300,7 +300,7 @@ def test_env_var_refused_by_name_before_the_work(var, value, monkeypatch, capsys
 
 
 def test_env_var_stale_temp_refused_by_name(monkeypatch, tmp_path):
-    from workbench.integrity import clean_stale_temp_files
+    from workbench.storage import clean_stale_temp_files
 
     monkeypatch.setenv("WORKBENCH_STALE_TMP_S", "abc")
     with pytest.raises(ConfigError, match="WORKBENCH_STALE_TMP_S"):
@@ -475,7 +475,7 @@ def test_converge_output_checked_before_simulating(output, words, tmp_path, caps
 
 
 def test_probe_catches_what_os_access_lets_through(tmp_path):
-    from workbench.guards import check_output_dir, check_output_file
+    from workbench.storage import check_output_dir, check_output_file
 
     with pytest.raises(ConfigError, match="ENOENT"):
         check_output_file("/proc/nope/x.json", "--output")
@@ -541,7 +541,7 @@ def test_sent_height_outside_tada_refused_before_meshing():
 
 
 def test_front_discretisation_warnings():
-    from workbench.guards import front_discretisation_warnings as w
+    from workbench.fracture.limits import front_discretisation_warnings as w
 
     assert w("extrapolation", 1 / 40) == []  # the window ends at a/2
     assert "past a/2" in w("extrapolation", 0.05)[0]
@@ -687,7 +687,8 @@ if given is not None:
     )
     @given(field=st.sampled_from(NUMERIC_FIELDS), value=ANY_NUMBER)
     def test_any_number_in_any_field_is_refused_by_name_or_accepted(field, value):
-        from workbench.guards import check_mesh_size, check_simulation_size
+        from workbench.dynamics.limits import check_simulation_size
+        from workbench.mesh.limits import check_mesh_size
 
         table, name, _ = field
         data = asdict_clean(n1013())

@@ -7,8 +7,8 @@ from types import SimpleNamespace
 import numpy as np
 
 from workbench.config import n1013
-from workbench.integrity import source_digest
 from workbench.reduction import cache
+from workbench.storage import source_digest
 
 
 def _mesh():

@@ -362,8 +362,8 @@ def test_the_root_stress_history_of_the_dynamic_case_is_the_measure_of_its_datas
 
 
 def test_the_stage_keys_carry_the_fingerprint_of_the_code(tmp_path, monkeypatch):
+    from workbench.storage import source_digest
     from workbench.study import pipeline
-    from workbench.study.result import source_digest
 
     pkg = tmp_path / "dynamics"
     pkg.mkdir()

@@ -114,7 +114,7 @@ def _main(build_parser, argv: list[str] | None) -> int:
         print(f"workbench {args.command}: error: {_one_line(err)}", file=sys.stderr)
         return 2
     except OSError as err:
-        from workbench.guards import os_error_line
+        from workbench.storage import os_error_line
 
         line = os_error_line(err)
         if err.filename is None:  # a writer that lost the path: name the output the user gave

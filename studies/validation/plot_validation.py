@@ -40,7 +40,7 @@ def run(names: list[str]) -> dict:
         print(f"{name}: {'pass' if rec['passed'] else 'FAIL'} ({rec['seconds']:.0f} s)", flush=True)
         for c in checks:
             print(f"   {c.quantity}: {c.computed:.4g} vs {c.mode} {c.reference:.4g} {c.message}")
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     atomic_write_text(RESULTS, json.dumps(out, indent=1, default=float))
     return out
@@ -259,7 +259,7 @@ def main(argv=None) -> int:
     if a.replot or a.context:
         out = json.loads(RESULTS.read_text())
         if a.context:
-            from workbench.config.core import atomic_write_text
+            from workbench.storage import atomic_write_text
 
             out = n1013_context(out)
             atomic_write_text(RESULTS, json.dumps(out, indent=1, default=float))

@@ -189,7 +189,7 @@ def changed_fields(cfg, base, prefix: str = "") -> list[tuple[str, object, objec
 def _init(args) -> int:
     text = template_toml(preset(args.preset), args.preset)
     if args.output:
-        from workbench.config.core import atomic_write_text
+        from workbench.storage import atomic_write_text
 
         atomic_write_text(args.output, text)
         print(f"wrote {args.output}", file=sys.stderr)

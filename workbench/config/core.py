@@ -12,16 +12,15 @@ import hashlib
 import json
 import math
 import os
-import tempfile
 import types
 import typing
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any, BinaryIO, TypeVar
+from typing import Any, TypeVar
 
 import tomllib
 
 from workbench.errors import ConfigError
+from workbench.storage.atomic import atomic_write_text
 
 T = TypeVar("T")
 
@@ -229,61 +228,6 @@ def config_hash(*parts: Any, length: int = 16) -> str:
         h.update(canonical_json(p).encode())
         h.update(b"\x00")
     return h.hexdigest()[:length]
-
-
-def current_umask() -> int:
-    """The process umask (read by setting and restoring it)."""
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
-def chmod_as_umask(fd: int) -> None:
-    """Give a ``mkstemp`` file (always 0600) the mode ``open()`` would: 0666 minus the umask."""
-    os.fchmod(fd, 0o666 & ~current_umask())
-
-
-def atomic_write_stream(path: str | os.PathLike, write: Callable[[BinaryIO], object]) -> None:
-    """Call ``write(fh)`` on a temp file beside ``path``, then rename it to ``path`` (atomic).
-
-    For writers that stream into a file object (``numpy.save``, ``numpy.savez``: the basis
-    of a fine mesh is GBs, too much to hold as bytes first). The file gets the mode a
-    plain ``open()`` would give (0666 minus the umask), not ``mkstemp``'s 0600; it is
-    fsync'ed before the rename; on any failure the temp file is removed and an
-    ``OSError`` that names no file (or only the temp file) is raised naming ``path``.
-    """
-    path = Path(path)
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    except OSError as err:  # name the file that was to be written, not its temp file
-        raise OSError(err.errno, err.strerror or str(err), str(path)) from err
-    try:
-        chmod_as_umask(fd)
-        with os.fdopen(fd, "wb") as fh:
-            write(fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException as err:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        if isinstance(err, OSError) and err.filename in (None, tmp):  # name the target file
-            raise OSError(err.errno, err.strerror or str(err), str(path)) from err
-        raise
-
-
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` atomically (``atomic_write_stream``: same folder, then rename).
-
-    The file gets the mode a plain ``open()`` would give (0666 minus the umask),
-    not ``mkstemp``'s 0600.
-    """
-    atomic_write_stream(path, lambda fh: fh.write(data))
-
-
-def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def save_toml(obj: Any, path: str | os.PathLike) -> None:

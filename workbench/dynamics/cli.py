@@ -95,7 +95,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                 raise
             raise ConfigError(f"{opt} ({err.field})", err.value, err.limit) from None
     check_operating_for_dynamics(cfg)
-    from workbench.guards import check_output_file, check_simulation_size
+    from workbench.dynamics.limits import check_simulation_size
+    from workbench.storage import check_output_file
 
     check_simulation_size(cfg, rigid_cage=args.rigid_cage, n_modes=cfg.reduction.n_modes)
     if args.output:  # before the run: a bad path must not cost the simulation
@@ -127,7 +128,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - t0
     res.attach_config(cfg)
     if args.output:
-        from workbench.guards import save_or_rescue
+        from workbench.storage import save_or_rescue
 
         save_or_rescue(res.save, args.output, "--output")
     summary = res.summary()

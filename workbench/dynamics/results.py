@@ -188,7 +188,7 @@ class SimulationResult:
         In memory first: HDF5 writing straight to a full disk segfaults (ENOSPC inside
         libhdf5); ``atomic_write_bytes`` turns it into an ``OSError`` naming the path.
         """
-        from workbench.config.core import atomic_write_bytes
+        from workbench.storage import atomic_write_bytes
 
         path = Path(path)
         ds = self.dataset

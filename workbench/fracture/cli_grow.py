@@ -570,7 +570,7 @@ def _run_cage(args) -> int:
             render_fronts(res, wd / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3)
         )
     d["plots"] = [str(p) for p in plot_cage_growth(d, wd)]
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     atomic_write_text(wd / "cage_growth.json", json.dumps(d, indent=1))
     if args.json:

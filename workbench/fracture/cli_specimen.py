@@ -85,13 +85,13 @@ def _run(args) -> int:
     from workbench.fracture import specimens as S
 
     _check_tip(args.tip_over_a)
-    from workbench.guards import check_specimen_size
+    from workbench.mesh.limits import check_specimen_size
 
     check_specimen_size(args.specimen, args.tip_over_a)
     if not (math.isfinite(args.stress) and args.stress > 0):
         raise ConfigError("--stress", args.stress, "must be a positive stress in MPa")
     kind = args.specimen
-    from workbench.guards import front_discretisation_warnings
+    from workbench.fracture.limits import front_discretisation_warnings
 
     geometry = {}
     if kind == "sent":

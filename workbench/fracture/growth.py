@@ -335,7 +335,7 @@ class StepResult:
     seconds: dict
 
     def save(self, path: Path, key: str) -> None:
-        from workbench.config.core import atomic_write_bytes
+        from workbench.storage import atomic_write_bytes
 
         buf = io.BytesIO()
         header = {"format": "workbench.GrowthStep", "version": 1, "key": key, "step": self.step}
@@ -484,7 +484,7 @@ class GrowthResult:
 
     def save(self, path: Path) -> Path:
         """Fronts and K of every step in one NPZ (+ JSON header), atomically."""
-        from workbench.config.core import atomic_write_bytes
+        from workbench.storage import atomic_write_bytes
 
         buf = io.BytesIO()
         arrays = {}
@@ -559,7 +559,7 @@ def grow(
     res = GrowthResult(steps, cycles, stop, problem.name, {"key": key})
     if wd is not None:
         res.save(wd / "path.npz")
-        from workbench.config.core import atomic_write_text
+        from workbench.storage import atomic_write_text
 
         atomic_write_text(wd / "path.json", json.dumps(res.as_dict(), indent=1))
     return res

@@ -93,7 +93,7 @@ class LifeResult:
         import json
 
         import workbench
-        from workbench.config.core import atomic_write_text
+        from workbench.storage import atomic_write_text
 
         d = {"format": "workbench.life/1", "version": workbench.__version__, **self.to_dict()}
         atomic_write_text(path, json.dumps(d, indent=2, allow_nan=False))

@@ -167,7 +167,7 @@ class SIFResult:
         import io
         import json
 
-        from workbench.config.core import atomic_write_bytes
+        from workbench.storage import atomic_write_bytes
 
         header = {
             "format": "workbench.SIFResult",

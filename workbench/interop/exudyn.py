@@ -102,7 +102,7 @@ def export_reduced_cage(reduced, mesh, fe, options, out_dir: str | Path) -> dict
     {"fem": path, "manifest": path}. Files are written atomically, the
     manifest last.
     """
-    from workbench.config.core import atomic_write_stream, atomic_write_text
+    from workbench.storage import atomic_write_stream, atomic_write_text
 
     if reduced.basis is None:
         raise CacheError(

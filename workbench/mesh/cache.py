@@ -2,12 +2,11 @@
 
 key = ``config_hash(cage geometry, cracks, mesh options, MESHER_VERSION)``;
 file ``<cache_dir>/<key>.npz`` written atomically by ``Mesh.save``. The cache
-directory is, in order: the ``cache_dir`` argument, the ``WORKBENCH_CACHE``
-environment variable (``$WORKBENCH_CACHE/meshes``), ``meshes/cache`` under
-the current directory. Every entry carries a content checksum
-(``<key>.npz.sha256``, ``workbench.integrity``) checked before it is loaded: a
-corrupt, truncated or overwritten file, or one without a checksum, is logged
-and rebuilt.
+directory is the ``cache_dir`` argument, else ``workbench.storage.mesh_cache_dir()``
+(``$WORKBENCH_CACHE/meshes``, or ``meshes/cache`` under the current directory).
+Every entry carries a content checksum (``<key>.npz.sha256``) checked before it is
+loaded (``workbench.storage.load_entry``): a corrupt, truncated or overwritten file,
+or one without a checksum, is logged and rebuilt.
 """
 
 from __future__ import annotations
@@ -22,25 +21,17 @@ from workbench import __version__
 from workbench.config.core import asdict_clean, config_hash
 from workbench.config.model import WorkbenchConfig
 from workbench.errors import CacheError
-from workbench.guards import check_mesh_size
-from workbench.integrity import clean_stale_temp_files, verify_checksums, write_checksums
 from workbench.mesh.cage import (
     MESHER_VERSION,
     analytic_cage_volume_mm3,
     front_zone_radius,
     mesh_cage,
 )
+from workbench.mesh.limits import check_mesh_size
 from workbench.mesh.model import Mesh
+from workbench.storage import clean_stale_temp_files, load_entry, mesh_cache_dir, write_checksums
 
 log = logging.getLogger(__name__)
-
-CACHE_ENV = "WORKBENCH_CACHE"
-
-
-def default_cache_dir() -> Path:
-    """``$WORKBENCH_CACHE/meshes`` if the variable is set, else ``./meshes/cache``."""
-    env = os.environ.get(CACHE_ENV)
-    return Path(env) / "meshes" if env else Path("meshes") / "cache"
 
 
 def mesh_key(cfg: WorkbenchConfig) -> str:
@@ -67,33 +58,8 @@ def mesh_key(cfg: WorkbenchConfig) -> str:
 
 def cache_file(cfg: WorkbenchConfig, cache_dir: str | os.PathLike | None = None) -> Path:
     """Where the mesh of ``cfg`` is (or would be) cached."""
-    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    folder = Path(cache_dir) if cache_dir is not None else mesh_cache_dir()
     return folder / f"{mesh_key(cfg)}.npz"
-
-
-def load_if_current(
-    path: Path, load, key: str, key_field: str, what: str, logger=log, checksum: bool = True
-):
-    """The object cached at ``path`` if its checksum matches, it loads and carries ``meta[key_field] == key``.
-
-    Else None: a file whose content differs from its ``.sha256`` sidecar (or has
-    none), a corrupt file (``CacheError`` from ``load``) or one stored under
-    another key is logged as rebuilt; the caller then builds afresh and calls
-    ``write_checksums``. Shared by the stage caches.
-    """
-    if not path.is_file():
-        return None
-    try:
-        if checksum:
-            verify_checksums(path)
-        obj = load(path)
-        stored = obj.meta.get(key_field)
-        if stored != key:
-            raise CacheError(f"{path}: stored key {stored!r} != {key!r}")
-    except CacheError as err:
-        logger.warning("%s cache: %s; rebuilding", what, err)
-        return None
-    return obj
 
 
 VOLUME_TOLERANCE = 0.01  # relative volume loss above which a mesh is reported as too coarse
@@ -163,10 +129,10 @@ def build_cage_mesh(
     extra = crack_paths_key(crack_paths)
     if extra is not None:
         key = config_hash(key, extra)
-    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    folder = Path(cache_dir) if cache_dir is not None else mesh_cache_dir()
     path = folder / f"{key}.npz"
     t0 = time.perf_counter()
-    mesh = load_if_current(path, Mesh.load, key, "hash", "mesh")
+    mesh = load_entry(path, Mesh.load, "mesh", key=key, key_field="hash", logger=log)
     if mesh is not None:
         msg = f"mesh cache hit: {path} ({mesh.n_nodes} nodes, {time.perf_counter() - t0:.2f} s)"
         log.info(msg)

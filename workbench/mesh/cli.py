@@ -125,8 +125,8 @@ EXPORT_SUFFIXES = (".vtu", ".vtk", ".xdmf")
 
 
 def cmd_mesh(args: argparse.Namespace) -> int:
-    from workbench.guards import check_output_file
     from workbench.mesh.cache import build_cage_mesh
+    from workbench.storage import check_output_file
 
     cfg = config_from_args(args)
     if args.export:  # before meshing: a bad path must not cost the mesh
@@ -149,7 +149,7 @@ def cmd_mesh(args: argparse.Namespace) -> int:
             out["export"] = str(export_mesh(mesh, args.export))
         except OSError as err:  # the mesh itself is safe in the cache
             from workbench.errors import WorkbenchError
-            from workbench.guards import os_error_line
+            from workbench.storage import os_error_line
 
             raise WorkbenchError(
                 f"--export {args.export}: {os_error_line(err)}; the mesh is kept in"
@@ -178,7 +178,7 @@ def export_mesh(mesh, path) -> Path:
 
     import meshio
 
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     path = Path(path)
     names = sorted(mesh.facet_sets)

@@ -112,7 +112,7 @@ class Mesh:
         """Write atomically as NPZ (no pickles)."""
         import io
 
-        from workbench.config.core import atomic_write_bytes
+        from workbench.storage import atomic_write_bytes
 
         arrays: dict[str, np.ndarray] = {"points": self.points, "tets": self.tets}
         for k, v in self.node_sets.items():

@@ -1,13 +1,12 @@
 """Cache of reduced models: ``<cache>/reduced/<mesh hash>-<options hash>.npz`` (+ ``.basis.npy``).
 
-The cache root is the mesh cache's (``WORKBENCH_CACHE`` overrides, see
-``workbench.mesh.cache``): ``$WORKBENCH_CACHE/reduced`` or, without the
-variable, ``reduced`` inside the mesh cache folder (``meshes/cache/reduced``,
-ignored by git like the meshes). The key combines a
+The cache root is ``workbench.storage.reduced_cache_dir()``: ``$WORKBENCH_CACHE/reduced``
+or, without the variable, ``reduced`` inside the mesh cache folder
+(``meshes/cache/reduced``, ignored by git like the meshes). The key combines a
 hash of the mesh's arrays (points, elements, facet sets) with the material, the
 reduction options and the format version. The entry's files (NPZ and basis)
-carry a content checksum (``<key>.npz.sha256``, ``workbench.integrity``)
-checked before loading: a corrupt or overwritten file is rebuilt.
+carry a content checksum (``<key>.npz.sha256``) checked before loading
+(``workbench.storage.load_entry``): a corrupt or overwritten file is rebuilt.
 """
 
 from __future__ import annotations
@@ -22,25 +21,22 @@ import numpy as np
 
 from workbench.config.core import config_hash
 from workbench.errors import CacheError
-from workbench.guards import check_reduction_size
-from workbench.integrity import clean_stale_temp_files, code_fingerprint, write_checksums
-from workbench.mesh.cache import load_if_current
+from workbench.reduction.limits import check_reduction_size
 from workbench.reduction.reduced import (
     REDUCED_FORMAT_VERSION,
     ReducedCage,
     basis_path,
     reduce_cage,
 )
+from workbench.storage import (
+    clean_stale_temp_files,
+    code_fingerprint,
+    load_entry,
+    reduced_cache_dir,
+    write_checksums,
+)
 
 log = logging.getLogger(__name__)
-
-
-def default_cache_dir() -> Path:
-    from workbench.mesh.cache import CACHE_ENV
-    from workbench.mesh.cache import default_cache_dir as mesh_dir
-
-    env = os.environ.get(CACHE_ENV)
-    return Path(env) / "reduced" if env else mesh_dir() / "reduced"
 
 
 def mesh_identity(mesh) -> str:
@@ -69,12 +65,12 @@ def reduce_cached(
     is then assembled only on a cache miss).
     """
     options.validate()
-    folder = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    folder = Path(cache_dir) if cache_dir is not None else reduced_cache_dir()
     material = getattr(fe, "material", fe)
     key = reduced_key(mesh, material, options)
     path = folder / f"{key}.npz"
     t0 = time.perf_counter()
-    red = load_if_current(path, ReducedCage.load, key, "key", "reduction", logger=log)
+    red = load_entry(path, ReducedCage.load, "reduction", key=key, key_field="key", logger=log)
     if red is not None:
         log.info("reduction cache hit: %s (%.3f s)", path, time.perf_counter() - t0)
         red.meta["file"] = str(path)

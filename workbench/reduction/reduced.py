@@ -524,7 +524,7 @@ class ReducedCage:
     # ------------------------------------------------------------ I/O
     def save(self, path: str | Path, with_basis: bool = True) -> Path:
         """Write atomically: NPZ of arrays + JSON header (no pickles); the basis as ``<stem>.basis.npy``."""
-        from workbench.config.core import atomic_write_bytes, atomic_write_stream
+        from workbench.storage import atomic_write_bytes, atomic_write_stream
 
         path = Path(path)
         arrays = {k: np.asarray(getattr(self, k)) for k in _ARRAYS}

@@ -60,7 +60,7 @@ def _run(args) -> int:
     if args.jobs is not None and not 1 <= args.jobs <= 256:
         raise ConfigError("--jobs", args.jobs, "must be an integer in [1, 256] (worker processes)")
     study = load_study(args.study, quick=args.quick)
-    from workbench.guards import check_output_dir
+    from workbench.storage import check_output_dir
 
     check_output_dir(args.results, "--results")  # before any case runs
     out = Path(args.results) / study.results_name

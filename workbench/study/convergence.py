@@ -362,10 +362,10 @@ def _options_from_args(args) -> ProtocolOptions:
 
 
 def cmd_converge(args: argparse.Namespace) -> int:
-    from workbench.config.core import atomic_write_text
     from workbench.dynamics.cli import reduced_cage_of
     from workbench.dynamics.quasistatic import check_operating_for_dynamics
     from workbench.mesh.cli import config_from_args
+    from workbench.storage import atomic_write_text
 
     opts = _options_from_args(args)
     cfg = config_from_args(args)
@@ -380,7 +380,8 @@ def cmd_converge(args: argparse.Namespace) -> int:
     if not cfg.cracks:
         raise ConfigError("--no-crack", True, "the protocol converges the crack-root stress")
     check_operating_for_dynamics(cfg)
-    from workbench.guards import check_output_file, check_simulation_size, save_or_rescue
+    from workbench.dynamics.limits import check_simulation_size
+    from workbench.storage import check_output_file, save_or_rescue
 
     # before the work: the output path (a bad one cost four simulations, issue 21) and the
     # run-time guard at the protocol's starting duration

@@ -13,10 +13,11 @@ re-run only recomputes what changed:
     post       dynamics / static key + fracture options, stress     <cache>/post/<key>.npz / .json
                measure, cycle, statistic + the post/fracture code
 
-``<cache>`` is ``$WORKBENCH_CACHE/study`` or ``./.cache/study``. Every file is written
-atomically; the per-case ``result.json`` (a ``CaseResult``) is written last, so a case
-with a ``result.json`` of status ``ok`` and the same case key is complete and is skipped
-on resume.
+``<cache>`` is ``workbench.storage.study_cache_root()`` (``$WORKBENCH_CACHE/study`` or
+``./.cache/study``). Every file is written atomically; an entry is read through
+``workbench.storage.load_entry`` (a damaged one is a logged miss); the per-case
+``result.json`` (a ``CaseResult``) is written last, so a case with a ``result.json`` of
+status ``ok`` and the same case key is complete and is skipped on resume.
 
 Chains
 ------
@@ -56,12 +57,6 @@ from workbench.fe.stress import von_mises
 from workbench.fracture.life import geometry_of_config, life_for_config
 from workbench.fracture.materials import get_material
 from workbench.fracture.sif import front_K_functional
-from workbench.integrity import (
-    broken_case_files,
-    file_checksums,
-    verify_checksums,
-    write_checksums,
-)
 from workbench.interop.paraview import write_case_fields_from_arrays
 from workbench.mesh import build_cage_mesh, mesh_key
 from workbench.post.k_loading import crack_loading_summary, k_crack_loading
@@ -69,21 +64,27 @@ from workbench.post.loading import dynamic_crack_loading, static_crack_loading
 from workbench.post.nodal import nodal_averaged_root_stress
 from workbench.post.statistics import loading_statistic
 from workbench.reduction.cache import reduce_cached
+from workbench.storage import (
+    broken_case_files,
+    code_fingerprint,
+    copy_file,
+    file_checksums,
+    load_entry,
+    load_json,
+    load_npz,
+    save_atomically,
+    save_json,
+    save_npz,
+    study_cache_root,
+    write_checksums,
+)
 from workbench.study.result import (
     POST_FIELDS,
     RESULT_FORMAT,
     CaseResult,
-    cache_root,
-    code_fingerprint,
-    copy_file,
     dynamics_summary,
     fields_arrays,
-    load_json,
-    load_npz,
     post_result,
-    save_atomically,
-    save_json,
-    save_npz,
     sif_summary,
 )
 
@@ -177,14 +178,10 @@ class CaseContext:
 def stage_dynamics(ctx: CaseContext, key: str, root: Path) -> tuple[SimulationResult, Path]:
     """SimulationResult of the case, from the cache or simulated (netCDF written atomically)."""
     path = root / "dynamics" / f"{key}.nc"
-    if path.is_file():
-        try:
-            verify_checksums(path)  # a readable file with changed bytes is not a hit
-            res = SimulationResult.load(path)
-            ctx.cache_hits["dynamics"] = True
-            return res, path
-        except Exception as err:  # corrupt: recompute
-            log.warning("dynamics cache %s unreadable (%s): recomputing", path, err)
+    res = load_entry(path, SimulationResult.load, "dynamics", logger=log)
+    if res is not None:
+        ctx.cache_hits["dynamics"] = True
+        return res, path
     duration = duration_of(ctx.cfg, ctx.settings)
     reduced = ctx.reduced
     front_K = None
@@ -352,19 +349,22 @@ def run_case(
 
 def _compute(result: CaseResult, ctx: CaseContext, case_dir: Path) -> CaseResult:
     settings = ctx.settings
-    root = cache_root()
+    root = study_cache_root()
     keys = stage_keys(ctx.cfg, settings)
     post_json = root / "post" / f"{keys['post']}.json"
     post_npz = root / "post" / f"{keys['post']}.npz"
     t_total = time.perf_counter()
     post = arrays = None
-    if post_json.is_file() and post_npz.is_file():
-        try:
-            verify_checksums(post_npz, [post_npz, post_json])
-            post, arrays = CaseResult.from_json(load_json(post_json)), load_npz(post_npz)
-            ctx.cache_hits["post"] = True
-        except (CacheError, KeyError, TypeError, ValueError):
-            post = None
+    entry = load_entry(
+        post_npz,
+        lambda npz: (CaseResult.from_json(load_json(post_json)), load_npz(npz)),
+        "post",
+        files=[post_npz, post_json],
+        logger=log,
+    )
+    if entry is not None:
+        post, arrays = entry
+        ctx.cache_hits["post"] = True
     sim = sim_path = None
     if settings.chain == "dynamic":
         sim, sim_path = stage_dynamics(ctx, keys["dynamics"], root)

@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from workbench.config.core import atomic_write_bytes
 from workbench.fracture.fits import cubic_fit
+from workbench.storage import atomic_write_bytes
 
 log = logging.getLogger(__name__)
 

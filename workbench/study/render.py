@@ -175,7 +175,7 @@ def _compose(
     from matplotlib.cm import ScalarMappable
     from matplotlib.colors import Normalize
 
-    from workbench.config.core import atomic_write_bytes
+    from workbench.storage import atomic_write_bytes
 
     h, w = img.shape[:2]
     fig = plt.figure(figsize=(w / 100 + 1.6, h / 100 + 0.9), dpi=100, layout="constrained")

@@ -14,17 +14,17 @@ import datetime as _dt
 import html
 import inspect
 import io
-import json
 import math
 import re
 from pathlib import Path
 from typing import Any
 
 from workbench.config.cli import PRESET_SOURCES as _PRESET_SOURCES
-from workbench.config.core import atomic_write_text
+from workbench.storage import atomic_write_text
 from workbench.study.study import get_param
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
+
 
 # the long table (table.csv, and the collapsible section of the report): every figure of a case
 TABLE_COLUMNS = [
@@ -398,24 +398,6 @@ def headline_table(summary: dict) -> list[str]:
 
 
 # ------------------------------------------------------------------ paper values
-def paper_results_path(study_source: str = "") -> Path | None:
-    cands = []
-    if study_source:
-        cands.append(Path(study_source).resolve().parent / "data" / "paper_results.json")
-    cands.append(REPO_ROOT / "studies" / "data" / "paper_results.json")
-    for p in cands:
-        if p.is_file():
-            return p
-    return None
-
-
-def load_paper(study_source: str = "") -> dict:
-    p = paper_results_path(study_source)
-    if p is None:
-        return {}
-    return json.loads(p.read_text(encoding="utf-8"))
-
-
 def _same(a, b) -> bool:
     if isinstance(a, (int, float)) and isinstance(b, (int, float)) and not isinstance(a, bool):
         return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)

@@ -1,4 +1,4 @@
-"""The typed result of one study case (``CaseResult``) and the files of the study's caches.
+"""The typed result of one study case (``CaseResult``).
 
 ``CaseResult`` is what the pipeline writes to ``cases/<id>/result.json`` (``to_json``) and
 what the report, the tables and the plots read back (``from_json``) by attribute. SI
@@ -9,11 +9,8 @@ MPa√m, mm), like the public ``workbench study --json`` (``summary``).
 from __future__ import annotations
 
 import dataclasses
-import io
-import json
 import logging
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,11 +18,10 @@ from typing import Any
 import numpy as np
 
 import workbench
-from workbench.config.core import atomic_write_bytes, atomic_write_text
 from workbench.contracts import CageMotion, CrackLoadingSummary
 from workbench.errors import CacheError
 from workbench.fracture.life import LifeResult
-from workbench.integrity import code_fingerprint, source_digest  # noqa: F401 (re-exported)
+from workbench.storage import load_json, save_json
 
 RESULT_FORMAT = 3
 _MPA = 1e6  # Pa (or Pa*sqrt(m)) per MPa (MPa*sqrt(m))
@@ -140,9 +136,7 @@ class CaseResult:
     stage_keys: dict[str, str] = field(default_factory=dict)
     dataset_cache: str = ""
     files: dict[str, str] = field(default_factory=dict)
-    checksums: dict[str, str] = field(
-        default_factory=dict
-    )  # SHA-256 of files (workbench.integrity)
+    checksums: dict[str, str] = field(default_factory=dict)  # SHA-256 of files (workbench.storage)
     timings_s: dict[str, float] = field(default_factory=dict)
     cache_hits: dict[str, bool] = field(default_factory=dict)
     wall_s: float | None = None
@@ -429,79 +423,3 @@ def fields_arrays(
             else {"element_stress_voigt_pa": np.asarray(element_stress_voigt_pa, dtype=np.float32)}
         ),
     }
-
-
-# ------------------------------------------------------------------ files
-def save_atomically(path: Path, save) -> None:
-    """``save(tmp)`` to a temporary name beside ``path``, then rename (atomic)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        save(tmp)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-
-
-def cache_root() -> Path:
-    """``$WORKBENCH_CACHE/study`` or ``./.cache/study``."""
-    base = os.environ.get("WORKBENCH_CACHE")
-    return (Path(base) if base else Path.cwd() / ".cache") / "study"
-
-
-def save_npz(path: Path, **arrays) -> None:
-    buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
-    atomic_write_bytes(path, buf.getvalue())
-
-
-def load_npz(path: Path) -> dict[str, np.ndarray]:
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            return {k: z[k] for k in z.files}
-    except Exception as err:  # corrupt cache: the caller recomputes
-        raise CacheError(f"{path}: unreadable ({type(err).__name__}: {err})") from err
-
-
-def _json_default(o):
-    if isinstance(o, np.generic):
-        return o.item()
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    return str(o)
-
-
-def _finite_json(o):
-    """Non-finite floats become null (strict JSON)."""
-    if isinstance(o, float):
-        return o if math.isfinite(o) else None
-    if isinstance(o, dict):
-        return {k: _finite_json(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_finite_json(v) for v in o]
-    return o
-
-
-def save_json(path: Path, obj: Any) -> None:
-    obj = _finite_json(json.loads(json.dumps(obj, default=_json_default)))
-    text = json.dumps(obj, indent=2, sort_keys=True, allow_nan=False)
-    atomic_write_text(path, text + "\n")
-
-
-def load_json(path: Path) -> dict:
-    try:
-        return json.loads(Path(path).read_text(encoding="utf-8"))
-    except Exception as err:
-        raise CacheError(f"{path}: unreadable ({type(err).__name__}: {err})") from err
-
-
-def copy_file(src: Path, dst: Path) -> None:
-    """``dst`` becomes a copy of ``src`` (a temporary name first, then renamed: atomic).
-
-    A copy, not a hard link: a result must not alias a cache entry that a later run may
-    rebuild or a cache cleaner may remove.
-    """
-    import shutil
-
-    save_atomically(dst, lambda tmp: shutil.copyfile(src, tmp))

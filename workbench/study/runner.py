@@ -26,8 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from workbench.config import asdict_clean
-from workbench.config.core import atomic_write_text
+from workbench.storage import atomic_write_text
 from workbench.study import plots, report
+from workbench.study.paper import load_paper
 from workbench.study.parallel import default_jobs, map_unordered
 from workbench.study.pipeline import run_case
 from workbench.study.progress import StudyProgress
@@ -63,12 +64,15 @@ def run_study(
     t0 = time.perf_counter()
     out = Path(results_root) / study.results_name
     (out / "cases").mkdir(parents=True, exist_ok=True)
-    from workbench.integrity import clean_stale_temp_files
-    from workbench.mesh.cache import default_cache_dir as mesh_dir
-    from workbench.reduction.cache import default_cache_dir as reduced_dir
-    from workbench.study.pipeline import cache_root
+    from workbench.storage import (
+        clean_stale_temp_files,
+        mesh_cache_dir,
+        reduced_cache_dir,
+        study_cache_root,
+    )
 
-    for folder in (out, cache_root(), mesh_dir(), reduced_dir()):  # temp files of a killed run
+    # temp files of a killed run
+    for folder in (out, study_cache_root(), mesh_cache_dir(), reduced_cache_dir()):
         clean_stale_temp_files(folder)
     atomic_write_text(
         out / "study.json",
@@ -120,7 +124,7 @@ def run_study(
 
 def write_outputs(study, cases, out: Path, wall_s: float) -> dict:
     s = study.settings
-    paper = report.load_paper(study.source)
+    paper = load_paper(study.source)
     rows = report.table_rows(cases, paper, s.paper)
     report.write_tables(rows, out)
     report.write_life_inputs(cases, out, s.parameter)  # the user guide's `life` examples

@@ -103,7 +103,7 @@ class StudySettings:
     static: StaticLoad = field(default_factory=StaticLoad)
 
     def validate(self) -> None:
-        from workbench.guards import require_plain_name
+        from workbench.storage import require_plain_name
 
         require_plain_name("study.name", self.name)  # it names the results folder
         if self.chain not in CHAINS:
@@ -324,7 +324,7 @@ def study_from_dict(data: dict, quick: bool = False, source: str = "") -> Study:
                 c.get("label") or ", ".join(f"{k}={_format_value(v)}" for k, v in sets.items())
             )
             cases.append(CaseSpec(i, label, sets, cfg))
-    from workbench.guards import check_study_case
+    from workbench.study.case_checks import check_study_case
 
     for c in cases:
         try:
@@ -352,7 +352,7 @@ def check_paper_key(paper: str, study_source: str) -> None:
     """A study's ``paper`` key must name a study of the published-results file (or be empty)."""
     if not paper:
         return
-    from workbench.study.report import load_paper, paper_results_path
+    from workbench.study.paper import load_paper, paper_results_path
 
     known = sorted(load_paper(study_source).get("studies", {}))
     if paper not in known:

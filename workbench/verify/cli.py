@@ -15,8 +15,8 @@ import json
 import sys
 import time
 
-from workbench.config.core import atomic_write_text
 from workbench.errors import ConfigError
+from workbench.storage import atomic_write_text
 
 
 def register(subparsers) -> None:
@@ -91,7 +91,7 @@ def run(args) -> int:
     from workbench.verify.report import as_records, format_table, markdown_report, run_cases
 
     if args.write_parameters:
-        from workbench.guards import check_output_file
+        from workbench.storage import check_output_file
         from workbench.verify.report import update_parameter_block
 
         check_output_file(args.write_parameters, "--write-parameters", (".md",))
@@ -100,7 +100,7 @@ def run(args) -> int:
         print(f"wrote the parameter table into {args.write_parameters}", file=sys.stderr)
         return 0
     if args.write_docs:  # before the cases run: a bad path must not cost the run
-        from workbench.guards import check_output_file
+        from workbench.storage import check_output_file
 
         check_output_file(args.write_docs, "--write-docs", (".md",))
     cases = selected_cases(args.only, args.quick)
@@ -133,7 +133,7 @@ def run(args) -> int:
             + (" --quick" if args.quick else "")
             + (f" --only '{args.only}'" if args.only is not None else "")
         )
-        from workbench.guards import save_or_rescue
+        from workbench.storage import save_or_rescue
 
         text = markdown_report(
             results, command=cmd, wall_seconds=wall, cases=cases, commit=args.commit

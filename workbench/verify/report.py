@@ -481,7 +481,7 @@ def parameter_table_markdown(cfg=None) -> str:
 
 def update_parameter_block(path: str | Path) -> None:
     """Replace the generated block of ``path`` (or append it) with a fresh parameter table."""
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     p = Path(path)
     text = p.read_text() if p.exists() else ""

@@ -20,6 +20,7 @@ import os
 from pathlib import Path
 
 from workbench.errors import CacheError
+from workbench.storage.atomic import atomic_write_text
 
 
 @functools.cache
@@ -28,7 +29,7 @@ def code_fingerprint(*subpackages: str) -> str:
     (sorted paths and bytes of every ``*.py``): it changes whenever that code changes, so a
     cache key that holds it never serves a result of older code (the package version alone
     does not change between edits)."""
-    return source_digest(Path(__file__).resolve().parent, subpackages)
+    return source_digest(Path(__file__).resolve().parents[1], subpackages)
 
 
 def source_digest(root: Path, subpackages) -> str:
@@ -67,8 +68,6 @@ def file_checksums(folder: str | os.PathLike, names) -> dict[str, str]:
 
 def write_checksums(entry: str | os.PathLike, files) -> Path:
     """Store the SHA-256 of ``files`` (paths beside ``entry``) in ``<entry>.sha256``."""
-    from workbench.config.core import atomic_write_text
-
     entry = Path(entry)
     sums = file_checksums(entry.parent, [Path(f).name for f in files])
     side = checksum_path(entry)
