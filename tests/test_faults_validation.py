@@ -533,7 +533,7 @@ def test_refusals_print_values_compactly(value, shown):
 
 # ------------------------------------------------------------------ 8. fracture inputs
 def test_sent_height_outside_tada_refused_before_meshing():
-    from workbench.fracture.specimens import solve_sent
+    from workbench.fracture.specimen_solutions import solve_sent
 
     for hw in (1.0, 1.5, 25.0, math.nan):
         with pytest.raises(ConfigError, match="height_over_width"):
@@ -551,7 +551,7 @@ def test_front_discretisation_warnings():
 
 
 def test_specimen_command_warns_on_a_coarse_front(capsys, monkeypatch):
-    from workbench.fracture import specimens
+    from workbench.fracture import specimen_solutions as specimens
 
     def stop(*a, **k):
         raise ConfigError("test", "stop", "no solve in the fault suite")

@@ -67,7 +67,7 @@ def test_q_functions_are_smooth_weights():
 
 def _imposed(K):
     """A coarse SENT mesh carrying the exact plane-strain Williams displacement of (K_I, K_II, K_III)."""
-    from workbench.mesh.specimens import MeshSizes, sent_mesh
+    from workbench.mesh.specimen_meshes import MeshSizes, sent_mesh
 
     mesh = sent_mesh(20.0, 40.0, 3.0, 6.0, MeshSizes(tip=0.2, far=1.5, radius=1.5))
     cf = mesh.crack_fronts[0]

@@ -73,7 +73,7 @@ def test_mesh_halving():
 
 def _known_field(K):
     """A coarse SENT mesh with the plane-strain near-tip jump of (K_I, K_II, K_III) imposed on its faces."""
-    from workbench.mesh.specimens import MeshSizes, sent_mesh
+    from workbench.mesh.specimen_meshes import MeshSizes, sent_mesh
 
     mesh = sent_mesh(20.0, 40.0, 1.0, 6.0, MeshSizes(tip=0.3, far=1.0, radius=1.5))
     E, nu = 210e9, 0.3
@@ -139,8 +139,8 @@ def test_closure_on_one_mesh_agrees_with_extrapolation():
 
 def test_graded_front_mesh_is_flagged():
     """A front refined without a constant-size tube (like the cage mesh) gets a warning in meta."""
-    from workbench.fracture import specimens as S
-    from workbench.mesh.specimens import MeshSizes, sent_mesh
+    from workbench.fracture import specimen_solutions as S
+    from workbench.mesh.specimen_meshes import MeshSizes, sent_mesh
 
     out = {}
     for radius in (1.5, 0.15):  # tube of 5 elements vs one element growing to 1 mm at 5h

@@ -75,7 +75,7 @@ def test_bad_options_are_named():
 
 
 def _coarse_sent(calls):
-    from workbench.fracture.specimens import sent_growth_problem
+    from workbench.fracture.specimen_solutions import sent_growth_problem
 
     p = sent_growth_problem(0.3, tip_over_a=0.1)
     mesher = p.mesher
@@ -188,7 +188,7 @@ def test_surface_crack_aspect_follows_newman_raju():
 
 def test_newman_raju_trajectory_semicircle_in_thick_plate():
     """A shallow semicircle in a wide thick plate: K_C > K_A (g factor), so c grows faster than a."""
-    from workbench.fracture.specimens import newman_raju_trajectory
+    from workbench.fracture.specimen_solutions import newman_raju_trajectory
 
     a, c = newman_raju_trajectory(1.0, 1.0, 1.5, 3.0, t_mm=100.0, b_mm=1000.0)
     assert c[-1] > 1.5 and np.all(np.diff(c) > 0)

@@ -33,6 +33,24 @@ def test_astm_e1049_worked_example():
     assert by_range == {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
 
 
+def test_a_life_history_is_counted_by_the_same_rainflow_into_the_same_record():
+    """``fracture.cycles.rainflow_cycles`` (a ``life --history`` block) gives the ASTM E1049-85
+    counts as a ``CycleSpectrum``, the record of the post stage's spectra."""
+    from workbench.contracts import CycleSpectrum
+    from workbench.fracture.cycles import rainflow_cycles
+
+    spec = rainflow_cycles([-2, 1, -3, 5, -1, 3, -4, 4, -2])
+    assert isinstance(spec, CycleSpectrum)
+    by_range = {}
+    for ri, ni in zip(spec.ranges_pa, spec.counts, strict=True):
+        by_range[ri] = by_range.get(ri, 0.0) + ni
+    assert by_range == {3.0: 0.5, 4.0: 1.5, 6.0: 0.5, 8.0: 1.0, 9.0: 0.5}
+    assert spec.n_cycles == 4.0 and spec.maxima_pa.max() == 5.0 and spec.minima_pa.min() == -4.0
+    for bad in ([], [0.0, np.nan]):
+        with pytest.raises(ConfigError, match="history"):
+            rainflow_cycles(bad)
+
+
 def _piecewise_history(reversals_per_block, n_blocks, dt_per_unit=1e-6, mean=0.0):
     """A piecewise-linear history through the given reversal values, repeated, sampled
     non-uniformly with every vertex on a sample (a rainflow count must see the vertices)."""

@@ -15,7 +15,7 @@ import time
 import numpy as np
 
 from workbench.fracture.sif import stress_intensity
-from workbench.fracture.specimens import (
+from workbench.fracture.specimen_solutions import (
     SPECIMEN_E,
     SPECIMEN_NU,
     _through_crack_fixed,
@@ -23,7 +23,7 @@ from workbench.fracture.specimens import (
     solve_linear_static,
     traction_loads,
 )
-from workbench.mesh.specimens import sent_mesh
+from workbench.mesh.specimen_meshes import sent_mesh
 
 
 def main() -> None:

@@ -19,7 +19,7 @@ import numpy as np
 
 from workbench.fracture.interaction import interaction_integral
 from workbench.fracture.sif import stress_intensity
-from workbench.fracture.specimens import (
+from workbench.fracture.specimen_solutions import (
     SPECIMEN_E,
     SPECIMEN_NU,
     _through_crack_fixed,
@@ -27,7 +27,7 @@ from workbench.fracture.specimens import (
     solve_linear_static,
     traction_loads,
 )
-from workbench.mesh.specimens import MeshSizes, sent_mesh, surface_crack_mesh
+from workbench.mesh.specimen_meshes import MeshSizes, sent_mesh, surface_crack_mesh
 
 
 def _cases():

@@ -15,7 +15,7 @@ from workbench.fracture.geometry import (
     PAPER_EDGE_FACTOR,
     ConstantY,
     finite_positive,
-    stress_intensity,
+    nominal_K,
 )
 from workbench.fracture.materials import FractureMaterial
 
@@ -36,7 +36,7 @@ def critical_crack_size_varying(
     """
 
     def g(a):
-        return stress_intensity(sigma_max, a, geometry(a)) - K_C
+        return nominal_K(sigma_max, a, geometry(a)) - K_C
 
     if g(a_lo) >= 0:
         return a_lo

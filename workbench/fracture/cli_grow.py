@@ -86,7 +86,7 @@ def _growth_options(args, mat, **extra):
 def _run_sent(args) -> int:
     from workbench.fracture.growth import grow, paris_cycles_numeric
     from workbench.fracture.materials import get_material
-    from workbench.fracture.specimens import sent_growth_problem, tada_sent_factor
+    from workbench.fracture.specimen_solutions import sent_growth_problem, tada_sent_factor
 
     a0, a1 = args.a_over_w, args.to
     if not (math.isfinite(a0) and 0 < a0 < 0.9):

@@ -82,7 +82,7 @@ def _check_tip(v: float) -> None:
 
 
 def _run(args) -> int:
-    from workbench.fracture import specimens as S
+    from workbench.fracture import specimen_solutions as S
 
     _check_tip(args.tip_over_a)
     from workbench.mesh.limits import check_specimen_size

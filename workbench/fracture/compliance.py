@@ -79,7 +79,7 @@ def sent_compliance_check(
     sif_options: dict | None = None,
 ) -> ComplianceCheck:
     """Compliance G of the SENT specimen (plane strain) from crack sizes a -+ da/2, K vs extrapolation."""
-    from workbench.fracture.specimens import (
+    from workbench.fracture.specimen_solutions import (
         SPECIMEN_E,
         SPECIMEN_NU,
         solve_sent,
@@ -105,7 +105,7 @@ def sent_compliance_check(
         areas.append(B * (a_mm + s * da_mm) * 1e-3)
         ks.append(r.K[0])
     G = energy_release_rate(works[0], works[1], areas[0], areas[1])
-    from workbench.fracture.specimens import tada_sent_factor
+    from workbench.fracture.specimen_solutions import tada_sent_factor
 
     sigma = stress_mpa * 1e6
     k_ref = tada_sent_factor(a_over_w) * sigma * math.sqrt(math.pi * a_mm * 1e-3)
@@ -273,14 +273,14 @@ def sent_closure_check(
 ) -> ClosureCheck:
     """``closure_energy_check`` on the plane-strain SENT (W = 20 mm, H = 3W, B = W/20)."""
     from workbench.fe.assembly import assemble_stiffness
-    from workbench.fracture.specimens import (
+    from workbench.fracture.specimen_solutions import (
         SPECIMEN_E,
         SPECIMEN_NU,
         _through_crack_fixed,
         _through_crack_sizes,
         traction_loads,
     )
-    from workbench.mesh.specimens import sent_mesh
+    from workbench.mesh.specimen_meshes import sent_mesh
 
     W, B = 20.0, 1.0
     a = a_over_w * W

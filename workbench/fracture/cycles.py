@@ -1,13 +1,20 @@
-"""Stress cycles: load ratio, the range that grows a crack, rainflow counting of a history (Pa)."""
+"""Stress cycles of a life: load ratio, the range that grows a crack, and the rainflow count of a
+stress history (Pa) as a ``contracts.CycleSpectrum``.
+
+The count itself is the post stage's one rainflow (``workbench.post.cycles.rainflow_cycles_of``,
+ASTM E1049-85 sec. 5.4.4 via the ``rainflow`` package); this module adds the checks a
+user-given history needs and returns the one cycle record.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
+from workbench.contracts import CycleSpectrum
 from workbench.errors import ConfigError
+from workbench.post.cycles import rainflow_cycles_of
 
 
 def load_ratio(sigma_max: float, sigma_min: float) -> float:
@@ -24,43 +31,15 @@ def stress_range(sigma_max: float, sigma_min: float, include_compression: bool =
     return max(sigma_max, 0.0) - max(sigma_min, 0.0)
 
 
-@dataclass
-class CycleCount:
-    """Rainflow cycles of a stress history (Pa): ranges, means, counts (1 or 0.5)."""
-
-    ranges: np.ndarray
-    means: np.ndarray
-    counts: np.ndarray
-
-    @property
-    def maxima(self) -> np.ndarray:
-        return self.means + self.ranges / 2
-
-    @property
-    def minima(self) -> np.ndarray:
-        return self.means - self.ranges / 2
-
-    def effective_ranges(self, include_compression: bool = False) -> np.ndarray:
-        if include_compression:
-            return self.ranges.copy()
-        return np.maximum(self.maxima, 0) - np.maximum(self.minima, 0)
-
-    @property
-    def n_cycles(self) -> float:
-        return float(self.counts.sum())
-
-
-def rainflow_cycles(history: Sequence[float]) -> CycleCount:
-    """Rainflow counting (ASTM E1049-85 §5.4.4) of a stress history, via the ``rainflow`` package."""
-    import rainflow
-
+def rainflow_cycles(
+    history: Sequence[float], block_s: float = 0.0, source: str = "rainflow of a stress history"
+) -> CycleSpectrum:
+    """Rainflow cycles (ASTM E1049-85 §5.4.4, one pass, the residue as half cycles) of a stress
+    history (Pa): ``ConfigError`` for an empty history or a non-finite sample."""
     h = np.asarray(history, float).ravel()
     if h.size == 0:
         raise ConfigError("history", "[]", "the stress history is empty")
     if not np.all(np.isfinite(h)):
         raise ConfigError("history", "non-finite samples", "every stress sample must be finite")
-    rows = list(rainflow.extract_cycles(h))
-    if not rows:
-        return CycleCount(np.zeros(0), np.zeros(0), np.zeros(0))
-    arr = np.array([(r[0], r[1], r[2]) for r in rows], float)
-    return CycleCount(arr[:, 0], arr[:, 1], arr[:, 2])
+    ranges, means, counts = rainflow_cycles_of(h, closed_block=False)
+    return CycleSpectrum(ranges, means, counts, block_s, source)

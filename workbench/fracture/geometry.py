@@ -220,6 +220,7 @@ def as_geometry(geometry) -> GeometryFactor:
     return geometry
 
 
-def stress_intensity(sigma: float, a: float, Y: float = PAPER_EDGE_FACTOR) -> float:
-    """K = Y σ √(πa) (Pa·√m; σ in Pa, a in m). Irwin 1957; Yang et al. 2025."""
+def nominal_K(sigma: float, a: float, Y: float = PAPER_EDGE_FACTOR) -> float:
+    """K = Y σ √(πa) of the nominal stress σ (Pa·√m; σ in Pa, a in m). Irwin 1957; Yang et al.
+    2025. (The K extracted from an FE field is ``workbench.fracture.sif.stress_intensity``.)"""
     return Y * sigma * math.sqrt(math.pi * a)

@@ -45,7 +45,7 @@ from workbench.fracture.checks import (
     critical_size,
     net_section_yield_size,
 )
-from workbench.fracture.cycles import CycleCount, load_ratio, rainflow_cycles, stress_range
+from workbench.fracture.cycles import load_ratio, rainflow_cycles, stress_range
 from workbench.fracture.geometry import (
     GEOMETRY_FACTORS,
     PAPER_EDGE_FACTOR,
@@ -58,7 +58,7 @@ from workbench.fracture.geometry import (
     edge_crack_strip_tension,
     finite_positive,
     make_geometry_factor,
-    stress_intensity,
+    nominal_K,
 )
 from workbench.fracture.life_result import LifeResult
 from workbench.fracture.materials import FractureMaterial, ParisLaw, get_material
@@ -76,7 +76,6 @@ __all__ = [
     "PAPER_EDGE_FACTOR",
     "ConfigLife",
     "ConstantY",
-    "CycleCount",
     "EdgeCrackStripY",
     "GeometryFactor",
     "LifeResult",
@@ -90,7 +89,6 @@ __all__ = [
     "edge_crack_strip_tension",
     "fe_equivalent_delta_K",
     "fe_geometry_factor",
-    "spectrum_of_cycles",
     "history_life",
     "life_for_config",
     "life_mm_mpa",
@@ -103,7 +101,7 @@ __all__ = [
     "paris_life_closed_form",
     "paris_life_numeric",
     "rainflow_cycles",
-    "stress_intensity",
+    "nominal_K",
     "stress_range",
     "tanaka_equivalent_delta_K",
 ]
@@ -190,8 +188,8 @@ def crack_growth_life(
             f"toughness alone would allow a_c = {a_ct * 1e3:.4g} mm, far beyond the {ligament * 1e3:g} mm ligament"
         )
     Y0 = geometry(a0)
-    dK0 = stress_intensity(d_sigma, a0, Y0)
-    Kmax0 = stress_intensity(sigma_max, a0, Y0)
+    dK0 = nominal_K(d_sigma, a0, Y0)
+    Kmax0 = nominal_K(sigma_max, a0, Y0)
 
     use_closed = method == "closed_form" or (method == "auto" and isinstance(geometry, ConstantY))
     if use_closed and not isinstance(geometry, ConstantY):
@@ -215,7 +213,7 @@ def crack_growth_life(
         )
     elif apply_threshold and not isinstance(geometry, ConstantY):
         grid = np.geomspace(a0, a_c, 200)
-        if any(stress_intensity(d_sigma, a, geometry(a)) < mat.delta_K_th for a in grid):
+        if any(nominal_K(d_sigma, a, geometry(a)) < mat.delta_K_th for a in grid):
             propagates = False
             notes.append("dK falls below the threshold before a_c: the crack arrests")
     if mat.delta_K_th > 0 and abs(Rv - mat.delta_K_th_R) > 1e-9:
@@ -247,19 +245,6 @@ def crack_growth_life(
     )
 
 
-def spectrum_of_cycles(
-    counted: CycleCount, block_s: float = 0.0, source: str = ""
-) -> CycleSpectrum:
-    """The ``CycleSpectrum`` contract of rainflow-counted cycles."""
-    return CycleSpectrum(
-        np.asarray(counted.ranges, float),
-        np.asarray(counted.means, float),
-        np.asarray(counted.counts, float),
-        block_s,
-        source,
-    )
-
-
 def history_life(
     history: Sequence[float],
     a0: float,
@@ -281,7 +266,7 @@ def history_life(
             "history", f"max {float(h.max())}", "the history has no tensile cycle to grow a crack"
         )
     return block_loading_life(
-        spectrum_of_cycles(counted, source="rainflow of a stress history"),
+        counted,
         a0,
         material=material,
         geometry=geometry,
@@ -445,7 +430,7 @@ def life_for_config(
     try:
         paper, note = paper_form_life(a0, sigma_ref, mat), ""
         paper.K_source = "paper_form"
-        paper.K_max = stress_intensity(sigma_ref, a0, PAPER_EDGE_FACTOR)
+        paper.K_max = nominal_K(sigma_ref, a0, PAPER_EDGE_FACTOR)
         paper.hours = _hours_one_cycle_per_revolution(cfg, paper.cycles)
     except ConfigError as err:  # e.g. a0 beyond the toughness size: the governing life stands
         paper, note = None, str(err)

@@ -10,7 +10,7 @@ import math
 from scipy import integrate
 
 from workbench.errors import ConfigError
-from workbench.fracture.geometry import PAPER_EDGE_FACTOR, as_geometry, stress_intensity
+from workbench.fracture.geometry import PAPER_EDGE_FACTOR, as_geometry, nominal_K
 from workbench.fracture.materials import ParisLaw
 
 
@@ -48,7 +48,7 @@ def paris_life_numeric(
 
     def integrand(u):
         a = math.exp(u)
-        dK = stress_intensity(delta_sigma, a, geometry(a))
+        dK = nominal_K(delta_sigma, a, geometry(a))
         return a / (C * dK**m)
 
     u0, u1 = math.log(a0), math.log(a_c)

@@ -28,7 +28,7 @@ from scipy import integrate
 
 from workbench.errors import ConfigError
 from workbench.fracture.checks import critical_size
-from workbench.fracture.geometry import ConstantY, TabulatedY, finite_positive, stress_intensity
+from workbench.fracture.geometry import ConstantY, TabulatedY, finite_positive, nominal_K
 from workbench.fracture.life_result import LifeResult
 from workbench.fracture.materials import FractureMaterial, get_material
 
@@ -45,7 +45,7 @@ def growth_per_block(
     a: float, d_sigma, counts, C: float, m: float, Y: float, dK_th: float = 0.0
 ) -> float:
     """da/dB = Σ n_i C (Y Δσ_i √(πa))^m over the cycles with ΔK_i >= ΔK_th (m per block)."""
-    dK = stress_intensity(1.0, a, Y) * np.asarray(d_sigma, dtype=float)
+    dK = nominal_K(1.0, a, Y) * np.asarray(d_sigma, dtype=float)
     return float(np.sum(np.asarray(counts) * C * dK**m * (dK >= dK_th)))
 
 
@@ -158,7 +158,7 @@ def block_loading_life(
             limit=1000,
         )[0]
         if th > 0:
-            below = float(np.sum(n[stress_intensity(1.0, a0, geometry(a0)) * d_sigma < th]))
+            below = float(np.sum(n[nominal_K(1.0, a0, geometry(a0)) * d_sigma < th]))
             if below > 0:
                 notes.append(
                     f"{below:g} of {float(n.sum()):g} cycles per block below the threshold at a0"
@@ -189,8 +189,8 @@ def block_loading_life(
         sigma_min=sigma_min,
         delta_sigma=float(d_sigma[i_big]),
         R=big_min / big_max if big_max > 0 else 0.0,
-        delta_K_initial=stress_intensity(float(d_sigma[i_big]), a0, Y0),
-        K_max_initial=stress_intensity(sigma_max, a0, Y0),
+        delta_K_initial=nominal_K(float(d_sigma[i_big]), a0, Y0),
+        K_max_initial=nominal_K(sigma_max, a0, Y0),
         delta_K_th=mat.delta_K_th,
         geometry=geometry.describe(),
         method="block_loading",

@@ -12,8 +12,6 @@ crack-plane normal is not in the result; its ``source`` says so).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from workbench.contracts import RootStressSteps
@@ -84,14 +82,6 @@ def steps_from_result(result, settle_s: float | None = None) -> tuple[RootStress
         t, ds["root_stress"].values, cage_angle_of(t, ds), 0.0 if settle_s is None else settle_s
     )
     return out, "dense_history"
-
-
-def revolutions_in(steps: RootStressSteps) -> float:
-    """Cage revolutions after the settle time (fractional)."""
-    t, a = steps.time_s, steps.cage_angle_rad
-    if steps.settle_s >= t[-1]:
-        return 0.0
-    return abs(a[-1] - float(np.interp(steps.settle_s, t, a))) / (2 * math.pi)
 
 
 def root_stress_summary(result) -> dict | None:

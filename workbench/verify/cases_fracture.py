@@ -89,7 +89,7 @@ def _sif_opts(opts: dict) -> dict:
 
 @lru_cache(maxsize=8)
 def _sent(a_over_w: float, tip_over_a: float):
-    from workbench.fracture.specimens import solve_sent
+    from workbench.fracture.specimen_solutions import solve_sent
 
     return solve_sent(a_over_w, tip_over_a=tip_over_a)
 
@@ -102,7 +102,7 @@ def _with_options(result, opts: dict):
     if not sif_opts:
         return result
     from workbench.fracture.sif import stress_intensity
-    from workbench.fracture.specimens import SPECIMEN_E, SPECIMEN_NU
+    from workbench.fracture.specimen_solutions import SPECIMEN_E, SPECIMEN_NU
 
     r = copy.copy(result)
     base = result.params.get("sif_defaults", {})
@@ -163,7 +163,7 @@ def pure_mode_one(**opts) -> list[Check]:
 
 @lru_cache(maxsize=4)
 def _inclined_cached(angle: float, mirror: bool):
-    from workbench.fracture.specimens import solve_inclined
+    from workbench.fracture.specimen_solutions import solve_inclined
 
     return solve_inclined(angle, mirror=mirror)
 
@@ -201,7 +201,7 @@ def inclined_mirror(**opts) -> list[Check]:
 @case("fracture.edge_shallow", stage="fracture", quick=True)
 def edge_shallow(**opts) -> list[Check]:
     """Edge crack a/W = 0.05 in a wide plate: F = K_I/(sigma sqrt(pi a)) vs 1.1215 and vs Tada's F(0.05)."""
-    from workbench.fracture.specimens import solve_edge
+    from workbench.fracture.specimen_solutions import solve_edge
 
     r = solve_edge(0.05, sif_options=_sif_opts(opts))
     return [
@@ -226,14 +226,14 @@ def edge_shallow(**opts) -> list[Check]:
 
 def _penny(method: str, sif_options: dict):
     """The penny crack of the two penny cases: radius a in a cube 8a, tip element a/30."""
-    from workbench.fracture.specimens import solve_penny
+    from workbench.fracture.specimen_solutions import solve_penny
 
     return solve_penny(tip_over_a=1 / 30, method=method, sif_options=sif_options)
 
 
 def _surface_crack(method: str, sif_options: dict):
     """The semicircular surface crack (a/t = 0.2) of the two Newman-Raju cases, tip a/30."""
-    from workbench.fracture.specimens import solve_surface_crack
+    from workbench.fracture.specimen_solutions import solve_surface_crack
 
     return solve_surface_crack(tip_over_a=1 / 30, method=method, sif_options=sif_options)
 
@@ -305,7 +305,7 @@ CLOSURE_TOL = 0.03  # measured +0.30 % (da = 0.05 a), +0.79 % (da = 0.1 a)
 def closure_vs_extrapolation(**opts) -> list[Check]:
     """SENT a/W = 0.3, one mesh: G by closing the crack over da, 2 da behind the front vs extrapolated K."""
     from workbench.fracture.compliance import sent_closure_check
-    from workbench.fracture.specimens import tada_sent_factor
+    from workbench.fracture.specimen_solutions import tada_sent_factor
 
     c = sent_closure_check(0.3, 0.05, sif_options=_sif_opts(opts))
     k_ext = math.sqrt(c.G_extrapolation * c.E_prime)
@@ -340,7 +340,7 @@ def _m_opts(opts: dict) -> dict:
 
 
 def _interaction(result, front_index: int = 0, **opts):
-    from workbench.fracture.specimens import extract_sif
+    from workbench.fracture.specimen_solutions import extract_sif
 
     return extract_sif(
         result.mesh,
@@ -369,7 +369,7 @@ def interaction_sent(a_over_w=(0.2, 0.3, 0.5), **opts) -> list[Check]:
 
 @lru_cache(maxsize=1)
 def _sent_deep():
-    from workbench.fracture.specimens import solve_sent
+    from workbench.fracture.specimen_solutions import solve_sent
 
     return solve_sent(0.6, tip_over_a=1 / 60, far_over_thickness=0.5)
 

@@ -28,7 +28,7 @@ def _paris():
 @lru_cache(maxsize=2)
 def _grown_sent(a0: float, a1: float, da_mm: float, tip_over_a: float):
     from workbench.fracture.growth import GrowthOptions, grow
-    from workbench.fracture.specimens import sent_growth_problem
+    from workbench.fracture.specimen_solutions import sent_growth_problem
 
     C, m = _paris()
     p = sent_growth_problem(a0, tip_over_a=tip_over_a)
@@ -40,7 +40,7 @@ def _grown_sent(a0: float, a1: float, da_mm: float, tip_over_a: float):
 def sent_cycles(a0=0.2, a1=0.5, da_mm=0.5, tip_over_a=1 / 40, **opts) -> list[Check]:
     """SENT grown from a/W = 0.2 to 0.5 (constant amplitude, R = 0): cycles vs the Paris integral of Tada's F."""
     from workbench.fracture.growth import paris_cycles_numeric
-    from workbench.fracture.specimens import tada_sent_factor
+    from workbench.fracture.specimen_solutions import tada_sent_factor
 
     C, m = _paris()
     r = _grown_sent(a0, a1, da_mm, tip_over_a)
@@ -74,7 +74,7 @@ def inclined_first_kink(angle_deg=30.0, **opts) -> list[Check]:
 
     from workbench.fracture.growth import GrowthOptions, grow
     from workbench.fracture.life import mts_kink_angle
-    from workbench.fracture.specimens import inclined_growth_problem
+    from workbench.fracture.specimen_solutions import inclined_growth_problem
 
     C, m = _paris()
     r = grow(
@@ -100,7 +100,7 @@ def inclined_first_kink(angle_deg=30.0, **opts) -> list[Check]:
 def penny_circular(steps=5, **opts) -> list[Check]:
     """Penny crack under uniform tension grown five steps: the front stays circular (radius max/min within 2 %)."""
     from workbench.fracture.growth import GrowthOptions, fronts_aspect, grow
-    from workbench.fracture.specimens import penny_growth_problem
+    from workbench.fracture.specimen_solutions import penny_growth_problem
 
     C, m = _paris()
     p = penny_growth_problem()
@@ -134,7 +134,7 @@ SURFACE_ASPECT_TOL = 0.05  # issue 13
 def surface_aspect(steps=5, da_mm=0.3, **opts) -> list[Check]:
     """Semi-elliptical surface crack (a = 1.5, c = 2.5, t = 10 mm) grown in tension: a/c vs a Newman-Raju integration."""
     from workbench.fracture.growth import GrowthOptions, grow
-    from workbench.fracture.specimens import newman_raju_trajectory, surface_growth_problem
+    from workbench.fracture.specimen_solutions import newman_raju_trajectory, surface_growth_problem
 
     C, m = _paris()
     p = surface_growth_problem()

@@ -29,9 +29,6 @@ from workbench.dynamics.laws.contact import (
 )
 from workbench.dynamics.laws.drag import (
     cage_drag_torque,
-    couette_shear_stress,
-    mixture_density,
-    mixture_viscosity,
     roller_drag,
     roller_spin_drag_torque,
 )
@@ -53,7 +50,6 @@ __all__ = [
     "ROLLING_SPEED_LAWS",
     "TRACTION_LAWS",
     "cage_drag_torque",
-    "couette_shear_stress",
     "ehl_limited_shear",
     "ehl_traction",
     "hertz_line_contact",
@@ -61,8 +57,6 @@ __all__ = [
     "line_contact_stiffness_iso_ts16281",
     "line_contact_stiffness_palmgren",
     "linear_ramp_damping",
-    "mixture_density",
-    "mixture_viscosity",
     "reduced_modulus",
     "roller_drag",
     "roller_spin_drag_torque",

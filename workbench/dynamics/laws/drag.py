@@ -30,11 +30,6 @@ def roller_drag(V, Cd: float, rho: float, area: float):
     return k * V * np.abs(V)
 
 
-def couette_shear_stress(dU, eta: float, gap: float):
-    """Couette shear stress tau = eta dU / h [Pa] of a film of thickness h [m] (Petroff)."""
-    return eta * np.asarray(dU, dtype=float) / gap
-
-
 def cage_drag_torque(omega_cage, omega_guide, eta: float, area: float, diameter: float, gap: float):
     """Viscous torque of the guide film on the cage, M = 0.5 A tau d_c (paper, section 2.2.4).
 
@@ -62,13 +57,3 @@ def roller_spin_drag_torque(omega_spin, eta: float, diameter: float, length: flo
     area = np.pi * diameter * length
     k = 0.5 * area * diameter * eta * (0.5 * diameter) / gap
     return k * omega_spin
-
-
-def mixture_density(oil_fraction: float, rho_oil: float, rho_air: float = 1.2) -> float:
-    """Density of the oil-air mixture rho = X rho_oil + (1 - X) rho_air [kg/m^3] (volume fraction X)."""
-    return oil_fraction * rho_oil + (1.0 - oil_fraction) * rho_air
-
-
-def mixture_viscosity(oil_fraction: float, eta_oil: float, eta_air: float = 1.8e-5) -> float:
-    """Effective viscosity of the oil-air mixture eta = X eta_oil + (1 - X) eta_air [Pa s] (assumed linear rule)."""
-    return oil_fraction * eta_oil + (1.0 - oil_fraction) * eta_air

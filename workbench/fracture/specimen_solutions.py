@@ -1,4 +1,4 @@
-"""Fracture verification specimens: mesh (workbench.mesh.specimens), solve, K vs handbook.
+"""Fracture verification specimens: mesh (workbench.mesh.specimen_meshes), solve, K vs handbook.
 
 Each ``solve_*`` builds the cracked specimen with the same gmsh/Crack-plugin
 machinery as the cage, solves the linear-elastic problem under a remote
@@ -262,7 +262,7 @@ def _through_crack_sizes(a: float, ligament: float, B: float, tip_over_a: float)
 
     The far size equals the plate thickness so that no element is a flat sliver.
     """
-    from workbench.mesh.specimens import MeshSizes
+    from workbench.mesh.specimen_meshes import MeshSizes
 
     tip = tip_over_a * a
     return MeshSizes(tip=tip, far=max(B, tip), radius=max(0.25 * min(a, ligament), 2 * tip))
@@ -287,7 +287,7 @@ def solve_sent(
     W x H x B; plane strain by default. The near-tip element size is
     ``tip_over_a * a``.
     """
-    from workbench.mesh.specimens import sent_mesh
+    from workbench.mesh.specimen_meshes import sent_mesh
 
     t0 = time.perf_counter()
     _check_method(method)
@@ -409,7 +409,7 @@ def solve_inclined(
     plane strain; K at mid-thickness of tip 0 (at +a t). ``mirror`` builds the
     crack at -beta: K_II changes sign, K_I does not.
     """
-    from workbench.mesh.specimens import center_crack_mesh
+    from workbench.mesh.specimen_meshes import center_crack_mesh
 
     t0 = time.perf_counter()
     _check_method(method)
@@ -477,7 +477,7 @@ def solve_penny(
     2000, p. 355, for a/R = 0.25). K should be uniform along the front:
     ``extra["max_dev"]`` is max |K_I - mean| / mean over the stations.
     """
-    from workbench.mesh.specimens import MeshSizes, penny_mesh
+    from workbench.mesh.specimen_meshes import MeshSizes, penny_mesh
 
     t0 = time.perf_counter()
     _check_method(method)
@@ -537,7 +537,7 @@ def solve_surface_crack(
     (corner singularity) and displacement extrapolation is not meaningful;
     ``extra`` also gives the Newman-Raju value at 10 deg.
     """
-    from workbench.mesh.specimens import MeshSizes, surface_crack_mesh
+    from workbench.mesh.specimen_meshes import MeshSizes, surface_crack_mesh
 
     t0 = time.perf_counter()
     _check_method(method)
@@ -632,7 +632,7 @@ def sent_growth_problem(
     ``stress_mpa`` on the ends. crack_size = a, ligament = W - max x (m).
     """
     from workbench.fracture.growth import GrowthProblem
-    from workbench.mesh.specimens import sent_mesh
+    from workbench.mesh.specimen_meshes import sent_mesh
 
     if not (isinstance(a_over_w, (int, float)) and 0 < a_over_w < 0.9):
         raise ConfigError("a_over_w", a_over_w, "must lie in (0, 0.9)")
@@ -675,11 +675,11 @@ def penny_growth_problem(
 
     The mesher resamples the front (the radius as a function of the angle, at
     ``stations`` even angles) and rebuilds the cube with the planar crack inside
-    it (``mesh.specimens.planar_crack_mesh_from_front``). crack_size = mean
+    it (``mesh.specimen_meshes.planar_crack_mesh_from_front``). crack_size = mean
     radius; ligament = block/2 - max radius (m).
     """
     from workbench.fracture.growth import GrowthProblem
-    from workbench.mesh.specimens import MeshSizes, planar_crack_mesh_from_front
+    from workbench.mesh.specimen_meshes import MeshSizes, planar_crack_mesh_from_front
 
     a0 = radius_mm
     L = block_over_a * a0
@@ -724,7 +724,7 @@ def inclined_growth_problem(
     cracks): use it with ``GrowthOptions(steps=0)``.
     """
     from workbench.fracture.growth import GrowthProblem
-    from workbench.mesh.specimens import center_crack_mesh
+    from workbench.mesh.specimen_meshes import center_crack_mesh
 
     a, W = 2.0, 40.0
     B = a / 6
@@ -777,7 +777,7 @@ def surface_growth_problem(
     """
     from workbench.errors import MeshError
     from workbench.fracture.growth import GrowthProblem
-    from workbench.mesh.specimens import MeshSizes, surface_crack_mesh
+    from workbench.mesh.specimen_meshes import MeshSizes, surface_crack_mesh
 
     t, W = thickness_mm, width_mm
     sigma = stress_mpa * 1e6
