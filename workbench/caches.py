@@ -10,7 +10,6 @@ import sys
 from workbench.storage.caches import DEFAULT_GRACE_MINUTES, cache_info, prune_caches
 
 
-# ---------------------------------------------------------------------- command line
 def _human(n: int) -> str:
     for unit in ("B", "kB", "MB", "GB", "TB"):
         if n < 1000 or unit == "TB":

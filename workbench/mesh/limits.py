@@ -76,9 +76,9 @@ def check_mesh_size(cfg) -> None:
     )
 
 
-# specimens
-# Tetrahedra of each specimen mesh at its default near-tip size (measured: sent 29,768 at
-# tip/a = 1/40, penny 158,253 at 1/20); the count grows as 1/tip along a front line.
+# Tetrahedra of each specimen mesh (``mesh.specimen_meshes``) at its default near-tip size
+# (measured: sent 29,768 at tip/a = 1/40, penny 158,253 at 1/20); the count grows as 1/tip
+# along a front line.
 _SPECIMEN_TETS = {"sent": (29768, 1 / 40), "penny": (158253, 1 / 20)}
 
 
