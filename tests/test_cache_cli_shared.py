@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from workbench.caches import cache_info
 from workbench.cli import main
+from workbench.storage import cache_info
 from workbench.testing import synthetic_cage
 
 

@@ -86,7 +86,7 @@ def _growth_options(args, mat, **extra):
 def _run_sent(args) -> int:
     from workbench.fracture.growth import grow, paris_cycles_numeric
     from workbench.fracture.materials import get_material
-    from workbench.fracture.specimens import sent_growth_problem, tada_sent_factor
+    from workbench.fracture.specimen_solutions import sent_growth_problem, tada_sent_factor
 
     a0, a1 = args.a_over_w, args.to
     if not (math.isfinite(a0) and 0 < a0 < 0.9):
@@ -570,7 +570,7 @@ def _run_cage(args) -> int:
             render_fronts(res, wd / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3)
         )
     d["plots"] = [str(p) for p in plot_cage_growth(d, wd)]
-    from workbench.config.core import atomic_write_text
+    from workbench.storage import atomic_write_text
 
     atomic_write_text(wd / "cage_growth.json", json.dumps(d, indent=1))
     if args.json:

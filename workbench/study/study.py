@@ -118,7 +118,7 @@ class StudySettings:
     static: StaticLoad = field(default_factory=StaticLoad)
 
     def validate(self) -> None:
-        from workbench.guards import require_plain_name
+        from workbench.storage import require_plain_name
 
         require_plain_name("study.name", self.name)  # it names the results folder
         if self.chain not in CHAINS:
@@ -359,7 +359,7 @@ def study_from_dict(data: dict, quick: bool = False, source: str = "") -> Study:
             )
             cases.append(CaseSpec(i, label, sets, cfg))
     cases += realisation_cases(cases, settings.realisations)
-    from workbench.guards import check_study_case
+    from workbench.study.case_checks import check_study_case
 
     for c in cases:
         try:
@@ -405,7 +405,7 @@ def check_paper_key(paper: str, study_source: str) -> None:
     """A study's ``paper`` key must name a study of the published-results file (or be empty)."""
     if not paper:
         return
-    from workbench.study.report import load_paper, paper_results_path
+    from workbench.study.paper import load_paper, paper_results_path
 
     known = sorted(load_paper(study_source).get("studies", {}))
     if paper not in known:
