@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1] / "workbench"
 # (rule 3 still forbids circles); a module may import any earlier layer.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     # errors, contracts, and the files and checksums (storage) that the config writes through
-    ("base", ("errors", "contracts", "lazy", "threads", "storage", "integrity")),
+    ("base", ("errors", "values", "contracts", "lazy", "threads", "storage", "integrity")),
     ("config", ("config",)),
     ("support", ("guards",)),  # the guard mechanics (reads its limits through the config)
     ("mesh", ("mesh",)),
@@ -73,17 +73,12 @@ KNOWN_TODAY: frozenset[tuple] = frozenset(
         ("order", "workbench.dynamics.cli", "workbench.post.history"),  # simulate --json summary
         ("order", "workbench.dynamics.cli", "workbench.fracture.sif"),  # simulate --json K
         ("order", "workbench.reduction.cli", "workbench.interop.exudyn"),  # reduce --exudyn
-        ("order", "workbench.guards", "workbench.mesh.cage"),  # size estimates (item 6)
-        ("order", "workbench.guards", "workbench.dynamics.quasistatic"),
-        ("order", "workbench.guards", "workbench.post.statistics"),
-        ("order", "workbench.integrity", "workbench.config.core"),  # atomic writes (item 6)
         # rule 2, a module outside the commands imports a command module
         ("command", "workbench.caches", "workbench.mesh.cli"),  # add_cache_folder_argument
         ("command", "workbench.study.convergence", "workbench.dynamics.cli"),  # reduced_cage_of
         ("command", "workbench.study.convergence", "workbench.mesh.cli"),  # config_from_args
         ("command", "workbench.study.report", "workbench.config.cli"),  # PRESET_SOURCES
         # rule 3, circles: (rule, the modules of the circle, sorted)
-        ("circle", ("workbench.study.report", "workbench.study.study")),
     }
 )
 

@@ -152,7 +152,7 @@ def clean_stale_temp_files(folder: str | os.PathLike, older_than_s: float | None
 
     folder = Path(folder)
     if older_than_s is None:
-        from workbench.config.core import env_number
+        from workbench.values import env_number
 
         older_than_s = env_number(STALE_TEMP_ENV, STALE_TEMP_SECONDS, 0.0, 1e9, "s")
     if not folder.is_dir():
