@@ -6,7 +6,7 @@ The same as `workbench converge --protocol studies/convergence.toml ...` (one fu
 import sys
 from pathlib import Path
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 if __name__ == "__main__":
     sys.exit(

@@ -53,10 +53,10 @@ def case_config(size_mm: float, overrides: dict):
 
 
 def influence_of(cfg) -> dict:
-    from workbench.dynamics.cli import reduced_cage_of
     from workbench.post.influence import pocket_and_guide_influence
+    from workbench.reduction.cache import reduced_cage_for_config
 
-    reduced = reduced_cage_of(cfg)
+    _, reduced = reduced_cage_for_config(cfg)
     b, op = cfg.bearing, cfg.operating
     g = b.roller_diameter_mm / b.pitch_diameter_mm
     n_epi = 0.5 * (op.inner_speed_rpm * (1 - g) + op.outer_speed_rpm * (1 + g))

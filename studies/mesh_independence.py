@@ -6,7 +6,7 @@ The same as `workbench study studies/mesh_independence.toml ...` (one function, 
 import sys
 from pathlib import Path
 
-from workbench.study.cli import main_for_study
+from workbench.commands.study import main_for_study
 
 if __name__ == "__main__":
     sys.exit(main_for_study(Path(__file__).with_suffix(".toml"), sys.argv[1:]))

@@ -3,7 +3,7 @@
     python tests/fault_sweep.py [--out DIR] [--json FILE]
 
 Not a pytest module (the fault-injection tests are ``tests/test_faults_*.py``); it is the
-measurement behind the counts of docs/reliability.md. Every case runs ``workbench.cli.main``
+measurement behind the counts of docs/reliability.md. Every case runs ``workbench.commands.main.main``
 in this process with a 300 s alarm and is classified by what happened:
 
 - ``refusal``  exit 2 (1 for a study whose every case is refused) with one stderr line;
@@ -418,7 +418,7 @@ def _alarm(signum, frame):
 
 
 def run(cases, log):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     out = []
     signal.signal(signal.SIGALRM, _alarm)

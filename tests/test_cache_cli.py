@@ -9,7 +9,7 @@ import time
 import pytest
 
 from workbench.caches import cache_folders, cache_info, prune_caches
-from workbench.cli import main
+from workbench.commands.main import main
 
 DAY = 86400.0
 

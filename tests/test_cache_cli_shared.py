@@ -7,7 +7,7 @@ import json
 import pytest
 
 from workbench.caches import cache_info
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.reduction.synthetic import synthetic_cage
 
 
@@ -39,12 +39,12 @@ def _reduction_entries() -> int:
 
 def test_reduce_and_simulate_share_one_entry_and_an_option_makes_another(counted, capsys):
     from workbench.config import n1013
-    from workbench.dynamics.cli import reduced_cage_of
+    from workbench.reduction.cache import reduced_cage_for_config
 
     assert main(["reduce", "--json"]) == 0
     first = json.loads(capsys.readouterr().out)
     assert not first["cache_hit"] and len(counted) == 1 and _reduction_entries() == 1
-    reduced = reduced_cage_of(n1013())  # what `workbench simulate` (flexible cage) loads
+    _, reduced = reduced_cage_for_config(n1013())  # what `workbench simulate` (flexible cage) loads
     assert len(counted) == 1, "simulate recomputed the reduction instead of reusing reduce's"
     assert reduced.meta["file"] == first["file"]
     assert main(["reduce", "--json"]) == 0

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 import workbench
-from workbench.cli import COMMANDS, build_parser, command_of
+from workbench.commands.main import COMMANDS, build_parser, command_of
 
 ROOT = Path(workbench.__file__).parent
 # modules a command's ``--help`` must not need (the stages' numerical work)
@@ -70,7 +70,7 @@ def test_command_of_finds_the_first_word():
 
 
 def test_version(capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     with pytest.raises(SystemExit) as err:
         main(["--version"])
@@ -79,7 +79,7 @@ def test_version(capsys):
 
 
 def test_an_unknown_command_is_still_refused_with_the_choices(capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     with pytest.raises(SystemExit) as err:
         main(["nosuch"])
@@ -91,7 +91,7 @@ def test_an_unknown_command_is_still_refused_with_the_choices(capsys):
 def _modules_after(argv: list[str]) -> set[str]:
     code = (
         "import sys, json\n"
-        "from workbench.cli import main\n"
+        "from workbench.commands.main import main\n"
         "try:\n"
         f"    main({argv!r})\n"
         "except SystemExit:\n"
@@ -104,8 +104,17 @@ def _modules_after(argv: list[str]) -> set[str]:
 
 def test_top_level_help_imports_no_stage():
     loaded = _modules_after(["--help"])
-    stages = sorted(m for m in loaded if m.startswith("workbench.") and m.count(".") >= 2)
+    stages = sorted(
+        m
+        for m in loaded
+        if m.startswith("workbench.")
+        and m.count(".") >= 2
+        and not m.startswith("workbench.commands.")
+    )
     assert stages == [], stages
+    # of the commands wing, only the dispatcher and the runner: no command module
+    wing = sorted(m for m in loaded if m.startswith("workbench.commands."))
+    assert wing == ["workbench.commands.main", "workbench.commands.run"], wing
     assert "numpy" not in loaded
 
 

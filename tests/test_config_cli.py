@@ -9,13 +9,13 @@ import sys
 import pytest
 
 from workbench.config import WorkbenchConfig, load_toml, n1013
-from workbench.config.cli import changed_fields, template_toml
+from workbench.config.template import changed_fields, template_toml
 from workbench.errors import ConfigError
 
 
 def _workbench(*argv, **kw):
     return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *argv], capture_output=True, text=True, **kw
+        [sys.executable, "-m", "workbench.commands", *argv], capture_output=True, text=True, **kw
     )
 
 

@@ -114,7 +114,7 @@ def test_protocol_file_and_options():
 
 
 def test_converge_command_is_registered(tmp_path):
-    from workbench.cli import build_parser
+    from workbench.commands.main import build_parser
 
     args = build_parser().parse_args(
         ["converge", "--size", "1.5", "--rtol", "1e-6", "--json", "-o", str(tmp_path / "c.json")]
@@ -123,7 +123,7 @@ def test_converge_command_is_registered(tmp_path):
 
 
 def test_bad_protocol_option_is_one_line_error(capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     assert main(["converge", "--tolerance", "2"]) == 2
     assert "convergence.tolerance" in capsys.readouterr().err
@@ -132,9 +132,9 @@ def test_bad_protocol_option_is_one_line_error(capsys):
 def test_converge_command_writes_convergence_json(tmp_path, monkeypatch, capsys):
     """The command's plumbing (options, defaults from the case, JSON file and stdout) with the
     mesh/reduction and the dynamics replaced by fast stand-ins."""
-    import workbench.dynamics.cli as dyn_cli
+    import workbench.reduction.cache as red_cache
     import workbench.study.convergence as conv
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     class _Reduced:
         frequencies_hz = np.linspace(1e3, 60e3, 40)
@@ -147,7 +147,7 @@ def test_converge_command_writes_convergence_json(tmp_path, monkeypatch, capsys)
             record["history_source"] = "dense_history"
         return _synthetic_runner([])
 
-    monkeypatch.setattr(dyn_cli, "reduced_cage_of", lambda *a, **k: _Reduced())
+    monkeypatch.setattr(red_cache, "reduced_cage_for_config", lambda *a, **k: (None, _Reduced()))
     monkeypatch.setattr(conv, "simulate_runner", fake_runner)
     out = tmp_path / "convergence.json"
     rc = main(

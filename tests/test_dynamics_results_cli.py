@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.config import n1013, save_toml
 from workbench.dynamics.results import SimulationResult
 
@@ -124,11 +124,13 @@ def test_simulate_flexible_coarse_mesh(tmp_path, monkeypatch, capsys):
 def test_simulate_flexible_json_root_stress_block(monkeypatch, capsys):
     # the flexible path of the CLI on the synthetic ring cage (no mesh): the root_stress block
     # and the options that reach it
-    from workbench.dynamics import cli as dyn_cli
+    import workbench.reduction.cache as red_cache
     from workbench.dynamics.flexible import SyntheticRingCage
 
     monkeypatch.setattr(
-        dyn_cli, "flexible_cage_of", lambda cfg, *a, **k: (None, SyntheticRingCage(cfg, n_pairs=3))
+        red_cache,
+        "reduced_cage_for_config",
+        lambda cfg, *a, **k: (None, SyntheticRingCage(cfg, n_pairs=3)),
     )
     base = ["simulate", "--duration", "2e-4", "--json"]
     assert main([*base, "--warmup", "1e-4", "--damping", "0.05"]) == 0

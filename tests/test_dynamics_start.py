@@ -194,12 +194,12 @@ def test_initial_root_stress_is_the_static_solution_of_the_same_loads():
     wall and centrifugal loads with every mode quasi-static (which the reduction verifies
     against the full-FE free-body solve): measured 36.0918 vs 36.0906 MPa (3e-5, the spin
     softening omega^2 P of the start)."""
-    from workbench.dynamics.cli import reduced_cage_of
     from workbench.post.influence import static_root_stress
+    from workbench.reduction.cache import reduced_cage_for_config
 
     cfg = n1013()
     cfg = dataclasses.replace(cfg, mesh=dataclasses.replace(cfg.mesh, size_mm=1.5))
-    full = reduced_cage_of(cfg)
+    _, full = reduced_cage_for_config(cfg)
     sel = full.select(count=30)
     model = build_model(cfg, sel)
     y, _ = model.quasi_static_state(cage_on_film=True)

@@ -296,7 +296,7 @@ def test_die_with_parent_is_set_on_linux():
 def test_sigterm_ends_a_command_with_one_line(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(ROOT), WORKBENCH_CACHE=str(tmp_path))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "workbench.cli", "simulate", "--rigid-cage", "--duration", "5"],
+        [sys.executable, "-m", "workbench.commands", "simulate", "--rigid-cage", "--duration", "5"],
         env=env,
         stderr=subprocess.PIPE,
         stdout=subprocess.PIPE,
@@ -346,7 +346,15 @@ duration_s = 0.001
 
 def _run_study(toml, results, cache, background=False):
     env = dict(os.environ, PYTHONPATH=str(ROOT), WORKBENCH_CACHE=str(cache), MPLBACKEND="Agg")
-    argv = [sys.executable, "-m", "workbench.cli", "study", str(toml), "--results", str(results)]
+    argv = [
+        sys.executable,
+        "-m",
+        "workbench.commands",
+        "study",
+        str(toml),
+        "--results",
+        str(results),
+    ]
     argv += ["--no-progress"]
     if background:
         return subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -445,7 +453,7 @@ def test_signal_ends_a_study_cleanly_at_any_stage(tmp_path, sig, jobs, delay_s):
     toml = tmp_path / "resume_check.toml"
     toml.write_text(QUICK_STUDY)
     env = dict(os.environ, PYTHONPATH=str(ROOT), WORKBENCH_CACHE=str(tmp_path / "c"))
-    argv = [sys.executable, "-m", "workbench.cli", "study", str(toml), "--jobs", jobs]
+    argv = [sys.executable, "-m", "workbench.commands", "study", str(toml), "--jobs", jobs]
     argv += ["--results", str(tmp_path / "r"), "--no-progress"]
     proc = subprocess.Popen(
         argv, env=env, stderr=subprocess.PIPE, stdout=subprocess.PIPE, text=True

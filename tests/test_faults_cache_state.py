@@ -61,7 +61,7 @@ def _env(cache: Path, extra: dict | None = None) -> dict:
 
 def _run(argv, env):
     out = subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *map(str, argv)],
+        [sys.executable, "-m", "workbench.commands", *map(str, argv)],
         env=env,
         capture_output=True,
         text=True,

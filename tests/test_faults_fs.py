@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 COARSE = ["--size", "3", "--front-size", "0.3"]
 
@@ -148,7 +148,7 @@ def test_enospc_on_export_keeps_the_mesh(tmp_path, capsys, monkeypatch):
 
 
 def test_eacces_on_write_docs_keeps_the_report(tmp_path, capsys, monkeypatch):
-    from workbench.verify import cli as verify_cli
+    from workbench.commands import verify as verify_cli
 
     target = tmp_path / "verification.md"
     real = verify_cli.atomic_write_text
@@ -237,7 +237,7 @@ def test_os_error_line_names_errno_and_path():
 
 
 def test_an_os_error_without_a_path_names_the_output_given(tmp_path, capsys, monkeypatch):
-    from workbench import cli
+    from workbench.commands import main as cli
 
     def full(args):
         raise OSError(errno.ENOSPC, "No space left on device")  # no filename, as np.savez gives

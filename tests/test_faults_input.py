@@ -10,7 +10,7 @@ import os
 import numpy as np
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 COARSE = ["--size", "3", "--front-size", "0.3"]
 

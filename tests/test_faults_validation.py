@@ -18,7 +18,7 @@ import typing
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.config import WorkbenchConfig, asdict_clean, from_dict, n1013
 from workbench.errors import ConfigError, show_value
 
@@ -465,12 +465,12 @@ def test_calibrate_refuses_life_only_flags(tmp_path, capsys):
 )
 def test_converge_output_checked_before_simulating(output, words, tmp_path, capsys, monkeypatch):
     (tmp_path / "file.json").write_text("{}")
-    import workbench.dynamics.cli as dcli
+    import workbench.reduction.cache as red_cache
 
     def no_work(*a, **k):  # the refusal must come before the model is built
         raise AssertionError("the reduction ran before the output was checked")
 
-    monkeypatch.setattr(dcli, "reduced_cage_of", no_work)
+    monkeypatch.setattr(red_cache, "reduced_cage_for_config", no_work)
     refused(capsys, ["converge", "--size", "3", "--output", output.format(tmp=tmp_path)], *words)
 
 

@@ -1,6 +1,6 @@
 import json
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 
 def test_modes_json(tmp_path, capsys):

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 
 def test_grow_sent_json_keys_and_resume(tmp_path, capsys):
@@ -82,7 +82,7 @@ def test_growth_front_zone_defaults_to_ten_front_sizes_within_the_mesher_cap():
     min(20 h, a/4) still applies to a shallow crack; a case or option value wins; the zone
     changes the mesh key (and the mesh: tests/test_mesh_front_zone.py)."""
     from workbench.config import n1013
-    from workbench.fracture.cli_grow import growth_mesh_config
+    from workbench.fracture.cage_growth import growth_mesh_config
     from workbench.mesh.cache import mesh_key
 
     cfg = n1013().with_crack(width_mm=0.0).validate()  # 1.88 mm, h = 0.03 mm

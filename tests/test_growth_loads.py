@@ -138,7 +138,7 @@ def test_chain_loads_change_the_growth_answer(cage, tmp_path):
 
 @pytest.mark.slow
 def test_grow_cage_json_says_which_loads(tmp_path, capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
     from workbench.mesh.cage import mesh_cage
 
     cfg = _cfg()

@@ -8,7 +8,7 @@ import os
 import numpy as np
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.interop.exudyn import (
     EXPORT_FORMAT,
     boundary_triangles,

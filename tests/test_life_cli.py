@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 
 TABLES = str(Path(__file__).parent / "data" / "paper_tables.csv")
 

@@ -7,11 +7,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from workbench.cli import build_parser, main
+from workbench.commands.main import build_parser, main
+from workbench.commands.options import config_from_args
 from workbench.config.model import MeshOptions, n1013
 from workbench.errors import ConfigError, MeshError
 from workbench.mesh import build_cage_mesh, cache_file, mesh_cage, mesh_key
-from workbench.mesh.cli import config_from_args
 
 COARSE = MeshOptions(
     size_mm=2.0, crack_front_size_mm=0.2, refinement_radius_mm=1.0, threads=1

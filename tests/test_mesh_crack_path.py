@@ -136,7 +136,7 @@ def test_mts_kinked_step_removes_mode_two_a_straight_step_keeps_it():
     """45-degree side-beam crack under the opening load: K_II/K_I = -0.26 at the start
     (median over the middle two thirds of the front); after one 0.2 mm step along the MTS
     kink (26 deg) measured -0.08, after the same step straight ahead -0.28."""
-    from workbench.fracture.cli_grow import cage_growth_problem
+    from workbench.fracture.cage_growth import cage_growth_problem
     from workbench.fracture.growth import GrowthOptions, _evaluate, advance_front
 
     cfg = _cfg(angle=45.0)
@@ -165,8 +165,8 @@ def test_growth_problem_follows_the_kink_unless_told_straight(tmp_path):
     """``cage_growth_problem``'s mesher: the kinked planned front gives a front frame turned by
     the kink (follow_kink=True) or the planar crack's frame (False); size and ligament of the
     straight crack are its depth and crack_ligament - depth."""
+    from workbench.fracture.cage_growth import cage_crack_measures, cage_growth_problem
     from workbench.fracture.checks import crack_ligament
-    from workbench.fracture.cli_grow import cage_crack_measures, cage_growth_problem
 
     cfg = _cfg(size=1.5)
     size, ligament = cage_crack_measures(cfg)

@@ -63,11 +63,7 @@ def test_imports_flow_one_way_where_modules_used_to_import_each_other():
         ("workbench.interop.paraview", "workbench.reduction"),
     ]:
         assert not _reaches(imports[lower], upper), f"{lower} imports {upper}"
-    # no stage reaches back to the dispatcher that imports every stage's command module
-    back = sorted(
-        m for m, names in imports.items() if m != "workbench.cli" and "workbench.cli" in names
-    )
-    assert back == [], back
+    # no stage reaching back to the commands wing: tests/test_layering_commands.py
 
 
 def test_the_sif_registry_is_complete_whichever_fracture_module_comes_first():

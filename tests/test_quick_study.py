@@ -115,7 +115,7 @@ def test_quick_depth_study_statistic_after_settle_over_three_revolutions(tmp_pat
         WORKBENCH_CACHE=str(tmp_path / "cache"),
         MPLBACKEND="Agg",
     )
-    cmd = [sys.executable, "-m", "workbench.cli", "study", "studies/crack_depth.toml"]
+    cmd = [sys.executable, "-m", "workbench.commands", "study", "studies/crack_depth.toml"]
     cmd += ["--quick", "--json", "--no-progress", "--results", str(tmp_path / "results")]
     proc = subprocess.run(cmd, cwd=REPO, env=env, capture_output=True, text=True, timeout=3600)
     assert proc.returncode == 0, proc.stderr[-2000:]

@@ -418,7 +418,7 @@ def test_options_validation(field, value):
 
 
 def test_cli_bad_option_exit_code(capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     assert main(["reduce", "--modes", "-3", "--size", "3"]) == 2
     assert "reduction.n_modes" in capsys.readouterr().err
@@ -427,8 +427,8 @@ def test_cli_bad_option_exit_code(capsys):
 def test_cli_options_map_to_reduction_options():
     import argparse
 
+    from workbench.commands.reduce import register
     from workbench.config.model import n1013
-    from workbench.reduction.cli import register
 
     ap = argparse.ArgumentParser()
     register(ap.add_subparsers())
@@ -444,7 +444,7 @@ def test_cli_options_map_to_reduction_options():
 
 
 def reduction_options(parser, cfg, argv):
-    from workbench.reduction.cli import reduction_options_from_args
+    from workbench.commands.reduce import reduction_options_from_args
 
     return reduction_options_from_args(cfg, parser.parse_args(argv))
 
@@ -453,7 +453,7 @@ def reduction_options(parser, cfg, argv):
 def test_cli_json(tmp_path, monkeypatch, capsys):
     import json
 
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     monkeypatch.setenv("WORKBENCH_CACHE", str(tmp_path))
     base = ["reduce", "--size", "2.5", "--front-size", "0.5", "--modes", "10", "--json"]

@@ -45,7 +45,7 @@ def test_jobs_none_runs_in_processes_when_there_are_several_items(cores, monkeyp
 
 
 def test_the_study_command_leaves_jobs_to_the_default():
-    from workbench.cli import build_parser
+    from workbench.commands.main import build_parser
 
     args = build_parser("study").parse_args(["study", "studies/crack_depth.toml"])
     assert args.jobs is None

@@ -184,7 +184,7 @@ def test_interrupted_study_resumes_without_redoing_finished_cases(cache, tmp_pat
         [
             sys.executable,
             "-m",
-            "workbench.cli",
+            "workbench.commands",
             "study",
             str(toml),
             "--quick",

@@ -13,9 +13,9 @@ from types import SimpleNamespace
 
 import pytest
 
+from workbench.commands.study import summary_text
 from workbench.contracts import CrackLoadingSummary
 from workbench.fracture.life import crack_growth_life
-from workbench.study.cli import summary_text
 from workbench.study.report import (
     NA,
     QUICK_NOTE,

@@ -94,7 +94,7 @@ def test_the_guides_have_examples():
 @pytest.mark.parametrize("guide,line", guide_commands())
 def test_every_example_parses(guide, line):
     """The command line accepts every example's options (a stale option fails here)."""
-    from workbench.cli import build_parser
+    from workbench.commands.main import build_parser
 
     args = build_parser().parse_args(_argv(line))
     assert callable(args.func), line
@@ -115,16 +115,16 @@ def _run(line: str, cwd: Path, env: dict, timeout: float) -> subprocess.Complete
         block = re.search(r"```toml\n(.*?)```", text, re.S).group(1)
         with (cwd / "my.toml").open("a", encoding="utf-8") as fh:
             fh.write("\n" + block)
-    cmd = line.replace("workbench ", f"{shlex.quote(sys.executable)} -m workbench.cli ", 1)
+    cmd = line.replace("workbench ", f"{shlex.quote(sys.executable)} -m workbench.commands ", 1)
     return subprocess.run(
         ["bash", "-c", cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout
     )
 
 
 def test_fast_examples_run_as_written(tmp_path, monkeypatch, capsys):
-    """The fast examples, in process (``workbench.cli.main``), ``> FILE`` written as the shell
+    """The fast examples, in process (``workbench.commands.main.main``), ``> FILE`` written as the shell
     would."""
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     _scratch(tmp_path)
     monkeypatch.chdir(tmp_path)

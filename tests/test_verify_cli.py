@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.verify import core
 from workbench.verify.core import REGISTRY, Check, case, load_cases, run_case
 from workbench.verify.report import JSON_KEYS, as_records, format_table, markdown_report
@@ -145,7 +145,7 @@ def test_select_quick_and_pattern():
 def test_verify_jobs_gives_the_serial_records_in_the_same_order():
     # issue 23: the verification (and validation) cases run in worker processes like the
     # studies; the records are those of the serial run, in the cases' order
-    from workbench.verify.cli import selected_cases
+    from workbench.commands.verify import selected_cases
     from workbench.verify.report import as_records, run_cases
 
     cases = selected_cases("life.paris_closed_vs_numeric,life.paris_m2_log,life.units", quick=True)
@@ -158,7 +158,7 @@ def test_verify_jobs_gives_the_serial_records_in_the_same_order():
 
 
 def test_verify_jobs_out_of_range_is_refused_before_any_case(capsys):
-    from workbench.cli import main
+    from workbench.commands.main import main
 
     assert main(["verify", "--only", "life.units", "--jobs", "0"]) == 2
     err = capsys.readouterr().err

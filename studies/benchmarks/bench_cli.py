@@ -3,7 +3,8 @@
 Workbench: this tree. Baseline (same run): the tree of a named commit (default 0c5d2cc, the
 last commit whose ``build_parser`` imported every command's module), extracted with
 ``git archive`` into a temporary folder. Each figure is the median wall time of ``--repeat``
-runs of ``python -m workbench.cli ARGS`` in a fresh interpreter (and its CPU time, user +
+runs of ``python -m workbench.commands ARGS`` (``workbench.cli`` in a baseline tree from before
+the commands wing) in a fresh interpreter (and its CPU time, user +
 system, which a loaded machine inflates less) (PYTHONPATH = the tree), the
 two trees alternating so that both see the same load; the load average is printed with them.
 The interpreter start alone (``python -c pass``) is printed too: it is part of every figure.
@@ -44,13 +45,23 @@ def _time(tree: Path, args: list[str]) -> tuple[float, float]:
     return time.perf_counter() - t, _cpu() - c
 
 
+def _entry(tree: Path) -> str:
+    """The module that runs ``workbench`` in ``tree`` (the commands wing, or the former
+    ``workbench.cli`` of an older baseline)."""
+    return (
+        "workbench.commands"
+        if (tree / "workbench/commands/__main__.py").is_file()
+        else "workbench.cli"
+    )
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--baseline", default="0c5d2cc", help="commit of the baseline tree")
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
-    from workbench.cli import COMMANDS
+    from workbench.commands.main import COMMANDS
 
     with tempfile.TemporaryDirectory() as tmp:
         base = Path(tmp)
@@ -61,11 +72,11 @@ def main(argv=None) -> int:
         rows = []
         python_start = statistics.median(_time(ROOT, ["-c", "pass"])[0] for _ in range(a.repeat))
         for name in [None, *(c.name for c in COMMANDS)]:
-            args = ["-m", "workbench.cli", *([name] if name else []), "--help"]
+            args = [*([name] if name else []), "--help"]
             now, before = [], []
             for _ in range(a.repeat):
-                before.append(_time(base, args))
-                now.append(_time(ROOT, args))
+                before.append(_time(base, ["-m", _entry(base), *args]))
+                now.append(_time(ROOT, ["-m", _entry(ROOT), *args]))
             row = {
                 "command": f"workbench {name + ' ' if name else ''}--help",
                 "seconds": round(statistics.median(w for w, _ in now), 3),

@@ -79,12 +79,12 @@ def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
 
     import workbench.dynamics.root_stress as rs
     from workbench.config import n1013
-    from workbench.dynamics.cli import reduced_cage_of
     from workbench.dynamics.simulate import simulate
+    from workbench.reduction.cache import reduced_cage_for_config
 
     cfg = n1013()
     cfg = dataclasses.replace(cfg, mesh=dataclasses.replace(cfg.mesh, size_mm=size_mm))
-    red = reduced_cage_of(cfg)
+    _, red = reduced_cage_for_config(cfg)
     print(
         f"N1013 flexible cage, mesh {size_mm} mm: {red.n_modes} modes up to"
         f" {red.frequencies_hz[-1] / 1e3:.0f} kHz, {red.root_stress_modes.shape[0]} root elements"

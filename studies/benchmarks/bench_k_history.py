@@ -33,15 +33,15 @@ def main(argv=None) -> int:
     ap.add_argument("--case", type=int, default=3, help="case of the quick depth study")
     args = ap.parse_args(argv)
 
-    from workbench.dynamics.cli import flexible_cage_of
     from workbench.dynamics.simulate import simulate
     from workbench.fracture.sif import front_K_functional
+    from workbench.reduction.cache import reduced_cage_for_config
     from workbench.study import load_study
 
     study = load_study(ROOT / "studies" / "crack_depth.toml", quick=True)
     cfg = study.cases[args.case].config
     cfg = replace(cfg, dynamics=replace(cfg.dynamics, warmup_s=0.005))
-    mesh, reduced = flexible_cage_of(cfg)
+    mesh, reduced = reduced_cage_for_config(cfg)
     t0 = time.perf_counter()
     fk = front_K_functional(mesh, reduced, cfg.cage_material.E, cfg.cage_material.nu)
     build = time.perf_counter() - t0

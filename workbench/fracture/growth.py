@@ -501,6 +501,30 @@ class GrowthResult:
         return path
 
 
+def material_growth_options(da_mm: float, steps: int, material, **extra):
+    """``GrowthOptions`` of a ``workbench grow`` run: the largest advance (mm), the step limit and the
+    material's Paris law and toughness, plus the run's own fields."""
+    return GrowthOptions(
+        da_max=da_mm * 1e-3,
+        C=material.paris.C_si,
+        m=material.paris.m,
+        K_C=material.K_C,
+        steps=steps,
+        **extra,
+    )
+
+
+def growth_workdir(name: str, workdir: str | Path | None = None) -> Path:
+    """The folder of a growth's per-step files: ``workdir`` if given, else
+    ``$WORKBENCH_CACHE/grow/<name>``, else ``./grow/<name>`` (``workbench grow``)."""
+    import os
+
+    if workdir is not None:
+        return Path(workdir)
+    root = os.environ.get("WORKBENCH_CACHE")
+    return (Path(root) if root else Path(".")) / "grow" / name
+
+
 def grow(
     problem: GrowthProblem, opts: GrowthOptions, workdir: str | Path | None = None
 ) -> GrowthResult:

@@ -20,8 +20,8 @@ import re
 from pathlib import Path
 from typing import Any
 
-from workbench.config.cli import PRESET_SOURCES as _PRESET_SOURCES
 from workbench.config.core import atomic_write_text
+from workbench.config.template import PRESET_SOURCES as _PRESET_SOURCES
 from workbench.study.study import get_param
 
 REPO_ROOT = Path(__file__).resolve().parents[2]

@@ -1,10 +1,10 @@
 """Running a ``workbench`` command: the top-level parser, one-line errors, exit codes, signals.
 
-``workbench.cli`` collects every stage's sub-commands into ``new_parser()`` and runs them with
-``run``. A stage's command module run by itself (``python -m workbench.dynamics.cli``, the
-thin ``studies/NAME.py`` scripts) runs its own ``register`` with ``run_registered``, under the
-same rules, without importing the dispatcher that imports it: imports flow one way
-(``workbench.cli`` -> the stages' command modules -> this module).
+``workbench.commands.main`` collects every command's ``register`` into ``new_parser()`` and runs
+them with ``run``. A command module run by itself (``python -m workbench.commands.simulate``,
+the thin ``studies/NAME.py`` scripts) runs its own ``register`` with ``run_registered``, under
+the same rules, without importing the dispatcher: imports flow one way
+(``workbench.commands.main`` -> the command modules -> this module).
 """
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ def _one_line(err: BaseException) -> str:
 def run(build_parser: Callable[[], argparse.ArgumentParser], argv: list[str] | None = None) -> int:
     """Parse ``argv`` with the parser ``build_parser()`` makes and run the command it names.
 
-    The exit codes and messages are those of ``workbench`` (see ``workbench.cli``): 0 or the
+    The exit codes and messages are those of ``workbench`` (see ``workbench.commands.main``): 0 or the
     command's own code; 2 with one line for a refusal (``WorkbenchError``, ``ValueError``, an
     ``OSError`` named with its path, ``MemoryError``); 130 / 143 on SIGINT / SIGTERM; 3 with
     one line for an unexpected error (``-v``: the traceback).

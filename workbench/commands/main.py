@@ -1,8 +1,8 @@
-"""The ``workbench`` command line.
+"""The ``workbench`` command line: the table of commands and the dispatcher.
 
-Each stage defines its own sub-commands in ``workbench/<stage>/cli.py`` through a
-``register(subparsers)`` function; this module lists them in ``COMMANDS`` (name, one-line
-help, the function that imports the module and returns its ``register``) and turns every
+Each command is one module of this wing, ``workbench/commands/<command>.py``, with a
+``register(subparsers)`` function; ``COMMANDS`` lists them (name, one-line help, the function
+that imports the module and returns its ``register``). ``workbench.commands.run`` turns every
 ``WorkbenchError`` (and ``ValueError`` from validation) into a one-line message with a
 non-zero exit code, never a traceback:
 
@@ -20,8 +20,8 @@ ImportError, never skipped.
 
 ``--force`` of the commands that have it sets ``WORKBENCH_FORCE=1`` so the
 size guards (``workbench.guards``) let the request through, in worker
-processes too. The running itself (messages, exit codes, signals) is
-``workbench.command.run``, which a stage's command module run on its own uses too.
+processes too. A command module run on its own (``python -m workbench.commands.simulate``, the
+thin ``studies/NAME.py`` scripts) uses ``workbench.commands.run.run_registered``.
 """
 
 from __future__ import annotations
@@ -32,79 +32,81 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from workbench import __version__
-from workbench.command import Terminated, new_parser, run
+from workbench.commands.run import Terminated, new_parser, run
 
 Register = Callable[[argparse._SubParsersAction], None]
 
 
+# One loader per command: a plain import of its module in this wing (a missing module is an
+# ImportError, never skipped), called only when the command is built.
 def _mesh() -> Register:
-    from workbench.mesh import cli as m
+    from workbench.commands import mesh as m
 
     return m.register
 
 
-def _fe() -> Register:
-    from workbench.fe import cli as m
+def _modes() -> Register:
+    from workbench.commands import modes as m
 
     return m.register
 
 
 def _specimen() -> Register:
-    from workbench.fracture import cli_specimen as m
+    from workbench.commands import specimen as m
 
     return m.register
 
 
 def _life() -> Register:
-    from workbench.fracture import cli_life as m
+    from workbench.commands import life as m
 
     return m.register
 
 
 def _grow() -> Register:
-    from workbench.fracture import cli_grow as m
+    from workbench.commands import grow as m
 
     return m.register
 
 
-def _reduction() -> Register:
-    from workbench.reduction import cli as m
+def _reduce() -> Register:
+    from workbench.commands import reduce as m
 
     return m.register
 
 
-def _dynamics() -> Register:
-    from workbench.dynamics import cli as m
+def _simulate() -> Register:
+    from workbench.commands import simulate as m
 
     return m.register
 
 
 def _study() -> Register:
-    from workbench.study import cli as m
+    from workbench.commands import study as m
 
     return m.register
 
 
 def _converge() -> Register:
-    from workbench.study import convergence as m
+    from workbench.commands import converge as m
 
     return m.register
 
 
 def _verify() -> Register:
-    from workbench.verify import cli as m
+    from workbench.commands import verify as m
 
     return m.register
 
 
 def _cache() -> Register:
-    from workbench import caches as m
+    from workbench.commands import cache as m
 
     return m.register
 
 
 def _config() -> Register:
-    from workbench.config import cli as m
+    from workbench.commands import config as m
 
     return m.register
 
@@ -123,7 +125,7 @@ class Command:
 # ``add_parser(..., help=...)`` gives (a test compares the two).
 COMMANDS: tuple[Command, ...] = (
     Command("mesh", "build (or reuse) the cage mesh", _mesh),
-    Command("modes", "free-free natural frequencies of the cage", _fe),
+    Command("modes", "free-free natural frequencies of the cage", _modes),
     Command("specimen", "stress intensity of a verification specimen vs the handbook", _specimen),
     Command(
         "life", "Paris-law crack-growth life; 'life calibrate FILE.csv'; 'life materials'", _life
@@ -131,8 +133,8 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "grow", "grow a crack step by step (K by interaction integral, MTS kink, remesh)", _grow
     ),
-    Command("reduce", "Craig-Bampton reduction of the cage (cached)", _reduction),
-    Command("simulate", "bearing dynamics with a rigid or flexible cracked cage", _dynamics),
+    Command("reduce", "Craig-Bampton reduction of the cage (cached)", _reduce),
+    Command("simulate", "bearing dynamics with a rigid or flexible cracked cage", _simulate),
     Command(
         "study",
         "run a study (a sweep of cases through the whole chain) and write its tables, plots and report",
@@ -184,7 +186,7 @@ def build_parser(only: str | None = "*") -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``workbench ARGS``: every stage's sub-commands, run by ``workbench.command.run``."""
+    """``workbench ARGS``: every command of ``COMMANDS``, run by ``workbench.commands.run.run``."""
     only = command_of(argv)
     return run(lambda: build_parser(only), argv)  # looked up at the call: a test may replace it
 

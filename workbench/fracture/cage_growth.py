@@ -1,237 +1,78 @@
-"""``workbench grow specimen sent --a-over-w A0 --to A1``: incremental crack growth with remeshing.
+"""The cage-crack growth use case (``workbench grow cage``): set-up, loads, run, figures.
 
-The crack is grown by ``workbench.fracture.growth`` (interaction-integral K
-along the front, MTS kink, Paris advance, remesh) at constant amplitude
-(R = 0, the traction ``--stress`` at the maximum load). With ``--json`` one
-object is printed with the keys ``a_mm`` (list), ``cycles`` (list,
-cumulative), ``K_I_max`` (list, MPa sqrt m), ``kink_deg`` (list),
-``stop_reason`` ("target", "K_C", "ligament" or "steps") and ``path_file``
-(the NPZ with the fronts and K of every step), plus ``cycles_reference``:
-the numerical integral of the Paris law with Tada's F(a/W) between the same
-crack lengths (a public interface). Steps are saved in ``--workdir``
-(default ``$WORKBENCH_CACHE/grow/<name>`` or ``./grow/<name>``) and a rerun
-resumes from them.
+``grow_cage_crack(cfg, CageGrowthRequest(...))`` grows the cage's sharp crack
+(``cage_growth_problem``) with ``fracture.growth.grow`` under the bearing chain's loads
+(``dataset``: pocket and guide forces at the instant of the extreme root stress, cycles from
+the rainflow spectrum; ``fracture.cage_loads``) or, without it, the static pocket load case;
+``load_source`` says which. The crack surface is rebuilt from every front so that the path
+follows the kinks (``straight``: a planar crack remeshed at the grown depth). The record
+(``CageGrowth.record``, the JSON of ``workbench grow cage``, a public interface) holds the
+keys of ``GrowthResult.as_dict`` plus Y_fe (K_I/(sigma_ref sqrt(pi a)) per step), Tada's
+edge-strip tension and bending factors, the paper's 1.1215, sigma_ref and the paper-form life.
+``write_cage_growth`` adds the figures (``plot_cage_growth``, optionally ``render_fronts``) and
+writes ``cage_growth.json`` in the growth's folder.
 
-``workbench grow cage [case options] [--da MM] [--steps N] [--dataset FILE] [--json]``
-grows the cage's crack (``cage_growth_problem``) under the bearing chain's loads
-(``--dataset``: pocket and guide forces at the instant of the extreme root
-stress, cycles from the rainflow spectrum; ``fracture.cage_loads``) or, without
-it, the static pocket load case; ``load_source`` says which. The crack surface
-is rebuilt from every front so that the path follows the kinks (``--straight``:
-a planar crack remeshed at the grown depth). Same JSON keys, plus Y_fe
-(K_I/(sigma_ref sqrt(pi a)) per step), Tada's edge-strip tension and bending
-factors, the paper's 1.1215, sigma_ref and the paper-form life.
+Refusals name the ``workbench grow cage`` option that sets the offending request field.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import os
+from dataclasses import dataclass
 from pathlib import Path
 
 from workbench.errors import ConfigError
 
-
-def register(subparsers) -> None:
-    p = subparsers.add_parser(
-        "grow", help="grow a crack step by step (K by interaction integral, MTS kink, remesh)"
-    )
-    sub = p.add_subparsers(dest="target", required=True)
-    s = sub.add_parser("specimen", help="grow the crack of a verification specimen")
-    kinds = s.add_subparsers(dest="specimen", required=True)
-    k = kinds.add_parser("sent", help="single-edge-cracked plate in tension, plane strain")
-    k.add_argument("--a-over-w", type=float, required=True, help="initial crack depth / width")
-    k.add_argument("--to", type=float, required=True, help="final crack depth / width")
-    k.add_argument(
-        "--da", type=float, default=0.5, metavar="MM", help="largest advance per step (mm)"
-    )
-    k.add_argument("--steps", type=int, default=60, help="step limit")
-    k.add_argument(
-        "--stress", type=float, default=100.0, metavar="MPA", help="maximum remote stress (R = 0)"
-    )
-    k.add_argument("--tip-over-a", type=float, default=1 / 40, help="near-tip element size / a")
-    k.add_argument(
-        "--material", default="brass", help="Paris law and K_C (workbench life materials)"
-    )
-    k.add_argument("--kink", choices=("mts", "merr", "none"), default="mts", help="kink criterion")
-    k.add_argument("--workdir", type=Path, default=None, help="folder of the per-step files")
-    k.add_argument("--json", action="store_true", help="print one JSON object")
-    k.set_defaults(func=_run_sent)
-    register_cage(sub)
-
-
-def _workdir(args, name: str) -> Path:
-    if args.workdir is not None:
-        return args.workdir
-    root = os.environ.get("WORKBENCH_CACHE")
-    return (Path(root) if root else Path(".")) / "grow" / name
-
-
-def _growth_options(args, mat, **extra):
-    """``GrowthOptions`` of a ``grow`` command: --da (mm), --steps and the material's Paris
-    law and toughness, plus the command's own fields."""
-    from workbench.fracture.growth import GrowthOptions
-
-    return GrowthOptions(
-        da_max=args.da * 1e-3,
-        C=mat.paris.C_si,
-        m=mat.paris.m,
-        K_C=mat.K_C,
-        steps=args.steps,
-        **extra,
-    )
-
-
-def _run_sent(args) -> int:
-    from workbench.fracture.growth import grow, paris_cycles_numeric
-    from workbench.fracture.materials import get_material
-    from workbench.fracture.specimens import sent_growth_problem, tada_sent_factor
-
-    a0, a1 = args.a_over_w, args.to
-    if not (math.isfinite(a0) and 0 < a0 < 0.9):
-        raise ConfigError("--a-over-w", a0, "must lie in (0, 0.9)")
-    if not (math.isfinite(a1) and a0 < a1 < 0.9):
-        raise ConfigError("--to", a1, f"must lie in (--a-over-w = {a0}, 0.9)")
-    if not (math.isfinite(args.da) and args.da > 0):
-        raise ConfigError("--da", args.da, "must be a positive length in mm")
-    if not (math.isfinite(args.stress) and args.stress > 0):
-        raise ConfigError("--stress", args.stress, "must be a positive stress in MPa")
-    if not (math.isfinite(args.tip_over_a) and 0 < args.tip_over_a <= 0.25):
-        raise ConfigError("--tip-over-a", args.tip_over_a, "must lie in (0, 0.25]")
-    if args.steps < 1:
-        raise ConfigError("--steps", args.steps, "must be >= 1")
-    mat = get_material(args.material)
-    W = 20.0  # mm, the SENT of ``workbench specimen sent``
-    problem = sent_growth_problem(a0, args.stress, width_mm=W, tip_over_a=args.tip_over_a)
-    opts = _growth_options(args, mat, kink=args.kink, target_size=a1 * W * 1e-3)
-    wd = _workdir(args, problem.name + f"_to{a1:g}_da{args.da:g}_{args.material}_{args.kink}")
-    res = grow(problem, opts, workdir=wd)
-    d = res.as_dict()
-    a_end = d["a_mm"][-1] * 1e-3
-    n_ref = paris_cycles_numeric(
-        lambda a: tada_sent_factor(a / (W * 1e-3)),
-        a0 * W * 1e-3,
-        a_end,
-        args.stress * 1e6,
-        opts.C,
-        opts.m,
-    )
-    d.update(
-        {
-            "path_file": str(wd / "path.npz"),
-            "cycles_reference": n_ref,
-            "reference": "Paris law with Tada, Paris & Irwin (2000) p. 52 F(a/W), Simpson rule",
-            "material": mat.name,
-            "units": {"a": "mm", "K": "MPa*sqrt(m)", "kink": "deg"},
-        }
-    )
-    if args.json:
-        print(json.dumps(d))
-        return 0
-    print(f"SENT grown from a/W = {a0:g} to {a_end / (W * 1e-3):.4g}: stop = {d['stop_reason']}")
-    print(f"{'step':>4} {'a (mm)':>8} {'cycles':>12} {'K_I max':>9} {'kink':>7}")
-    for i, (a, n, k, t) in enumerate(
-        zip(d["a_mm"], d["cycles"], d["K_I_max"], d["kink_deg"], strict=True)
-    ):
-        print(f"{i:4d} {a:8.4f} {n:12.5g} {k:9.4f} {t:7.2f}")
-    err = d["cycles"][-1] / n_ref - 1
-    print(
-        f"cycles {d['cycles'][-1]:.6g} vs Tada-integral {n_ref:.6g} ({err:+.2%}); path: {d['path_file']}"
-    )
-    return 0
-
-
-# ----------------------------------------------------------------- the cage
 # Stations at each end of the cage front (on the bore and the outer surface) left out of the
 # K fit along the front (GrowthOptions.smooth_exclude_ends): the M-integral's domain is cut by
-# the free surface there (measured on the 1.0 mm quick mesh, 45 deg crack: 18x the interior
-# K_I at the end station, 1.4x at the next, the third within 2 %).
+# the free surface there (the measurement: docs/theory/fracture.md, "K along the front").
 CAGE_SMOOTH_EXCLUDE_ENDS = 2
 # Constant-size zone around the growing cage front: GROWTH_FRONT_ZONE_FACTOR front sizes
-# (MeshOptions.front_zone_radius_mm, unless the case or --front-zone sets it), capped by the
+# (MeshOptions.front_zone_radius_mm, unless the case or the request sets it), capped by the
 # mesher's default min(20 h, a/4). The M-integral tube ends at 6 h (interaction.DEFAULT_TUBE),
 # inside the zone; the default 20 h zone serves the displacement extrapolation's [2h, 20h]
-# window and holds most of the nodes (paper resolution: 182k nodes with it). Measured on the
-# 1.0 mm mesh, h = 0.03 mm, 1.88 mm crack: mean K_I 0.3311 (20 h zone, 102k nodes), 0.3284
-# (12 h, 72k), 0.3286 (10 h, 57k), 0.3252 MPa sqrt m (8 h, 45k) (docs/performance.md).
+# window and holds most of the nodes. The zone study behind 10 h (K_I and node counts for
+# 20 / 12 / 10 / 8 h): docs/notes/performance-history.md.
 GROWTH_FRONT_ZONE_FACTOR = 10.0
 CAGE_FORCE_N = 50.0  # N, the static chain's default roller push (study.StaticLoad, ASSUMED there)
+Y_PAPER = 1.1215  # the paper's geometry factor of its life formula (Tada's edge crack)
 
 
-def register_cage(sub) -> None:
-    from workbench.mesh.cli import add_mesh_arguments
+@dataclass(frozen=True)
+class CageGrowthRequest:
+    """What ``grow_cage_crack`` grows, in the units of the ``grow cage`` options."""
 
-    c = sub.add_parser(
-        "cage",
-        help="grow the cage crack under the static pocket load case (crack-depth remeshing)",
-    )
-    add_mesh_arguments(c)
-    c.add_argument(
-        "--da", type=float, default=0.1, metavar="MM", help="largest advance per step (mm)"
-    )
-    c.add_argument("--steps", type=int, default=8, help="step limit")
-    c.add_argument(
-        "--pocket-force",
-        type=float,
-        default=CAGE_FORCE_N,
-        metavar="N",
-        help=f"roller push on the cracked pocket's wall, one cycle 0 -> F (default {CAGE_FORCE_N:g} N)",
-    )
-    c.add_argument(
-        "--min-ligament",
-        type=float,
-        default=None,
-        metavar="MM",
-        help="stop when the ligament ahead of the front is below this (default 7 front sizes)",
-    )
-    ch = c.add_argument_group("loads from the bearing chain (default: the static pocket load case)")
-    ch.add_argument(
-        "--dataset",
-        type=Path,
-        default=None,
-        metavar="FILE",
-        help="simulation dataset (cases/<id>/dataset.nc of a dynamic study): the pocket and guide"
-        " forces at the instant of the extreme root stress",
-    )
-    ch.add_argument(
-        "--stress-cycle",
-        choices=("rainflow", "zero_to_max"),
-        default="rainflow",
-        help="with --dataset: the rainflow classes of the opening stress (default) or one"
-        " cycle 0 -> sigma_ref",
-    )
-    ch.add_argument(
-        "--statistic",
-        default="max",
-        help="with --dataset: which root stress picks the instant (study.statistic; default max)",
-    )
-    ch.add_argument(
-        "--measure",
-        choices=("von_mises", "max_principal", "opening"),
-        default="von_mises",
-        help="with --dataset: the root-stress measure (study.sigma_measure; default von_mises)",
-    )
-    c.add_argument(
-        "--front-zone",
-        type=float,
-        default=None,
-        metavar="MM",
-        help="radius of the constant-size zone around the front (default"
-        f" {GROWTH_FRONT_ZONE_FACTOR:g} front sizes, at most the mesher's min(20 h, a/4))",
-    )
-    c.add_argument(
-        "--straight",
-        action="store_true",
-        help="keep the crack straight (remesh the planar crack at the grown depth) instead of"
-        " following the kinked path",
-    )
-    c.add_argument("--workdir", type=Path, default=None, help="folder of the per-step files")
-    c.add_argument(
-        "--render", action="store_true", help="render the front polylines (PyVista, off-screen)"
-    )
-    c.add_argument("--json", action="store_true", help="print one JSON object")
-    c.set_defaults(func=_run_cage)
+    da_mm: float = 0.1  # largest advance per step (--da)
+    steps: int = 8  # step limit (--steps)
+    pocket_force_n: float = CAGE_FORCE_N  # static roller push, one cycle 0 -> F (--pocket-force)
+    min_ligament_mm: float | None = None  # stop ligament; None: 7 front sizes (--min-ligament)
+    dataset: Path | None = None  # simulation dataset of the chain's loads (--dataset)
+    stress_cycle: str = "rainflow"  # with dataset: "rainflow" or "zero_to_max" (--stress-cycle)
+    statistic: str = "max"  # with dataset: the root stress that picks the instant (--statistic)
+    measure: str = "von_mises"  # with dataset: the root-stress measure (--measure)
+    front_zone_mm: float | None = None  # constant-size zone radius (--front-zone)
+    straight: bool = False  # remesh the planar crack instead of following the kinks (--straight)
+    workdir: Path | None = None  # folder of the per-step files (--workdir)
+    cache_dir: str | None = None  # mesh cache folder (--cache-dir)
+
+    def validate(self) -> CageGrowthRequest:
+        for name, v in (("--da", self.da_mm), ("--pocket-force", self.pocket_force_n)):
+            if not (math.isfinite(v) and v > 0):
+                raise ConfigError(name, v, "must be positive")
+        if self.steps < 1:
+            raise ConfigError("--steps", self.steps, "must be >= 1")
+        return self
+
+
+@dataclass
+class CageGrowth:
+    """A grown cage crack: the JSON record, the growth result, its folder and the case grown."""
+
+    record: dict
+    result: object  # fracture.growth.GrowthResult
+    workdir: Path
+    cfg: object  # the case as grown (sharp crack, growth mesh zone)
 
 
 def cage_crack_measures(cfg, crack_index: int = 0):
@@ -285,21 +126,21 @@ def growth_mesh_config(cfg, front_zone_mm: float | None = None):
     return dataclasses.replace(cfg, mesh=mesh).validate()
 
 
-def growth_loading(cfg, args):
-    """The ``cage_loads.GrowthLoading`` of ``grow cage``: the bearing chain's loads when
-    ``--dataset`` is given (its reduction options define the interface patches; its cage must
-    be the case's), else the static pocket load case."""
+def growth_loading(cfg, request: CageGrowthRequest):
+    """The ``cage_loads.GrowthLoading`` of a cage growth: the bearing chain's loads when
+    ``request.dataset`` is given (its reduction options define the interface patches; its cage
+    must be the case's), else the static pocket load case."""
     import hashlib
 
     from workbench.fracture.cage_loads import chain_growth_loading, static_growth_loading
 
-    if args.dataset is None:
-        return static_growth_loading(cfg, args.pocket_force)
+    if request.dataset is None:
+        return static_growth_loading(cfg, request.pocket_force_n)
     from workbench.dynamics.results import SimulationResult
     from workbench.errors import CacheError
     from workbench.mesh.cache import build_cage_mesh
 
-    path = Path(args.dataset)
+    path = Path(request.dataset)
     if not path.is_file():
         raise ConfigError("--dataset", str(path), "must be a simulation dataset file (dataset.nc)")
     try:
@@ -309,14 +150,14 @@ def growth_loading(cfg, args):
             "--dataset", str(path), f"must be a readable simulation ({err})"
         ) from None
     cfg = chain_config(cfg, sim, str(path))
-    mesh0, _ = build_cage_mesh(cfg, args.cache_dir)
+    mesh0, _ = build_cage_mesh(cfg, request.cache_dir)
     loading = chain_growth_loading(
         cfg,
         sim,
         mesh0,
-        measure=args.measure,
-        stress_cycle=args.stress_cycle,
-        statistic=args.statistic,
+        measure=request.measure,
+        stress_cycle=request.stress_cycle,
+        statistic=request.statistic,
     )
     digest = hashlib.sha256(path.read_bytes()).hexdigest()[:10]
     loading.meta.update({"dataset": str(path), "key": digest})
@@ -422,7 +263,7 @@ EQUIVALENT_STATEMENT = (
 )
 
 
-def _why_stopped(d: dict, threshold: float, min_lig: float, K_C: float) -> str:
+def why_stopped(d: dict, threshold: float, min_lig: float, K_C: float) -> str:
     """One sentence on why the growth ended, with the numbers."""
     stop = d["stop_reason"]
     dk = d["dK_eq_max"][-1]
@@ -445,66 +286,63 @@ def _why_stopped(d: dict, threshold: float, min_lig: float, K_C: float) -> str:
     return f"the step limit ({len(d['a_mm']) - 1} steps) was reached; dK_eq = {dk:.4g} MPa*sqrt(m)"
 
 
-def _run_cage(args) -> int:
+def grow_cage_crack(cfg, request: CageGrowthRequest) -> CageGrowth:
+    """Grow the crack of ``cfg`` (module docstring); resumable through the request's folder.
+
+    A slot is grown as a sharp crack of the same depth (``note`` says so). Refused before any
+    work: a case without a crack, a request out of range, a front whose ligament is already
+    below the stop ligament (it would stop at step 0 with 0 cycles, issue 21).
+    """
     import numpy as np
 
-    from workbench.fracture.growth import grow
-    from workbench.fracture.life import (
-        EdgeCrackStripY,
-        paper_form_life,
-    )
+    from workbench.fracture.checks import crack_ligament
+    from workbench.fracture.geometry import edge_crack_strip_bending
+    from workbench.fracture.growth import grow, growth_workdir, material_growth_options
+    from workbench.fracture.life import EdgeCrackStripY, paper_form_life
     from workbench.fracture.materials import get_material
-    from workbench.mesh.cli import config_from_args
 
-    cfg = config_from_args(args)
     if not cfg.cracks:
         raise ConfigError("--no-crack", True, "crack growth needs a crack")
     note = ""
     if not cfg.cracks[0].sharp:
         note = f"the {cfg.cracks[0].width_mm} mm slot is grown as a sharp crack of the same depth"
         cfg = cfg.with_crack(width_mm=0.0).validate()
-    for name, v in (("--da", args.da), ("--pocket-force", args.pocket_force)):
-        if not (math.isfinite(v) and v > 0):
-            raise ConfigError(name, v, "must be positive")
-    if args.steps < 1:
-        raise ConfigError("--steps", args.steps, "must be >= 1")
-    cfg = growth_mesh_config(cfg, args.front_zone)
+    request.validate()
+    cfg = growth_mesh_config(cfg, request.front_zone_mm)
     mat = get_material(cfg.fracture.material)
     h = cfg.mesh.crack_front_size_mm
-    min_lig = (args.min_ligament if args.min_ligament is not None else 7 * h) * 1e-3
-    from workbench.fracture.checks import crack_ligament
-
-    # before the work: a front whose ligament is already below the stop ligament cannot grow
-    # (it stopped at step 0 with 0 cycles, issue 21)
+    given = request.min_ligament_mm
+    min_lig = (given if given is not None else 7 * h) * 1e-3
     c0 = cfg.cracks[0]
     lig0 = crack_ligament(cfg) - c0.depth_mm * 1e-3 * math.cos(math.radians(c0.angle_deg))
     if lig0 <= min_lig:
         why = (
-            f"--min-ligament = {args.min_ligament:g} mm"
-            if args.min_ligament is not None
+            f"--min-ligament = {given:g} mm"
+            if given is not None
             else f"7 front sizes of {h:g} mm = {7 * h:.4g} mm (--front-size too coarse: at most"
             f" {lig0 * 1e3 / 7:.4g} mm, or give --min-ligament)"
         )
         raise ConfigError(
-            "--front-size" if args.min_ligament is None else "--min-ligament",
-            h if args.min_ligament is None else args.min_ligament,
+            "--front-size" if given is None else "--min-ligament",
+            h if given is None else given,
             f"the crack cannot grow: its ligament {lig0 * 1e3:.4g} mm is already below the stop"
             f" ligament {why}",
         )
-    loading = growth_loading(cfg, args)
+    loading = growth_loading(cfg, request)
     problem = cage_growth_problem(
         cfg,
-        args.pocket_force,
-        args.cache_dir,
-        follow_kink=not args.straight,
+        request.pocket_force_n,
+        request.cache_dir,
+        follow_kink=not request.straight,
         solver=loading.solver if loading.source == "dynamic" else None,
         load_tag=f"{loading.source}_{loading.meta.get('key', '')}",
     )
     # K_III enters through Tanaka's equivalent range, and the material's threshold applies
     # unless the case's [fracture] apply_threshold is off
     threshold = float(mat.delta_K_th) if cfg.fracture.apply_threshold else 0.0
-    opts = _growth_options(
-        args,
+    opts = material_growth_options(
+        request.da_mm,
+        request.steps,
         mat,
         min_ligament=min_lig,
         smooth_exclude_ends=CAGE_SMOOTH_EXCLUDE_ENDS,
@@ -512,20 +350,18 @@ def _run_cage(args) -> int:
         equivalent="tanaka",
         delta_K_th=threshold,
     )
-    wd = _workdir(args, problem.name + f"_da{args.da:g}_n{args.steps}")
+    wd = growth_workdir(problem.name + f"_da{request.da_mm:g}_n{request.steps}", request.workdir)
     res = grow(problem, opts, workdir=wd)
     d = res.as_dict()
     if loading.source == "dynamic":  # the chain's sigma_max at the paper's 0.1 mm slot root
         sigma_ref = loading.meta["sigma_ref_mpa"] * 1e6
     else:
-        sigma_ref = slot_root_stress(cfg, args.pocket_force, args.cache_dir)
+        sigma_ref = slot_root_stress(cfg, request.pocket_force_n, request.cache_dir)
     a = np.array(d["a_mm"]) * 1e-3
     K = np.array(d["K_I_max"]) * 1e6
     W = crack_ligament(cfg)
     Y_fe = (K / (sigma_ref * np.sqrt(np.pi * a))).tolist()
     strip = EdgeCrackStripY(W)
-    from workbench.fracture.geometry import edge_crack_strip_bending
-
     paper = paper_form_life(float(a[0]), sigma_ref, mat)
     d.update(
         {
@@ -536,7 +372,7 @@ def _run_cage(args) -> int:
             "front_model": (
                 "kinked path: the crack surface is rebuilt from every front, each advanced along"
                 " its MTS-kinked direction (ruled strips between successive fronts)"
-                if not args.straight
+                if not request.straight
                 else "straight through crack remeshed at the grown depth; kink angles are"
                 " reported, not followed"
             ),
@@ -551,45 +387,38 @@ def _run_cage(args) -> int:
             "Y_fe": Y_fe,
             "Y_tada_tension": [float(strip(x)) for x in a],
             "Y_tada_bending": [float(edge_crack_strip_bending(x / W)) for x in a],
-            "Y_paper": 1.1215,
+            "Y_paper": Y_PAPER,
             "ligament_width_mm": W * 1e3,
             "life_paper_form_cycles": float(paper.cycles),
             "material": mat.name,
             "equivalent_delta_K": EQUIVALENT_STATEMENT,
             "delta_K_th_mpa_sqrt_m": threshold / 1e6,
             "grows": d["stop_reason"] != "threshold" or len(d["a_mm"]) > 1,
-            "why_stopped": _why_stopped(d, threshold, min_lig, opts.K_C),
+            "why_stopped": why_stopped(d, threshold, min_lig, opts.K_C),
         }
     )
-    if args.render:
+    return CageGrowth(d, res, wd, cfg)
+
+
+def write_cage_growth(growth: CageGrowth, render: bool = False) -> dict:
+    """The figures of ``growth`` in its folder (``render``: also the front polylines, PyVista)
+    and ``cage_growth.json`` (atomically): the record with ``image`` and ``plots``."""
+    from workbench.config.core import atomic_write_text
+
+    d, cfg = growth.record, growth.cfg
+    if render:
         from workbench.mesh.cage import crack_frame, wall_range_along_corner
 
         fr = crack_frame(cfg.cage, cfg.cracks[0])
         mid = 0.5 * sum(wall_range_along_corner(cfg.cage, fr))
         d["image"] = str(
-            render_fronts(res, wd / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3)
+            render_fronts(
+                growth.result, growth.workdir / "fronts.png", (fr.origin + mid * fr.radial) * 1e-3
+            )
         )
-    d["plots"] = [str(p) for p in plot_cage_growth(d, wd)]
-    from workbench.config.core import atomic_write_text
-
-    atomic_write_text(wd / "cage_growth.json", json.dumps(d, indent=1))
-    if args.json:
-        print(json.dumps(d))
-        return 0
-    print(f"cage crack grown from {d['a_mm'][0]:.3f} mm: stop = {d['stop_reason']} ({d['loads']})")
-    print(f"why: {d['why_stopped']}")
-    print(f"equivalent range: {EQUIVALENT_STATEMENT}")
-    print(f"{'step':>4} {'a (mm)':>8} {'cycles':>12} {'K_I max':>9} {'Y_FE':>7} {'kink':>7}")
-    for i in range(len(d["a_mm"])):
-        print(
-            f"{i:4d} {d['a_mm'][i]:8.4f} {d['cycles'][i]:12.5g} {d['K_I_max'][i]:9.4f}"
-            f" {Y_fe[i]:7.3f} {d['kink_deg'][i]:7.2f}"
-        )
-    print(
-        f"paper-form life (Y = 1.1215, sigma_ref = {sigma_ref / 1e6:.1f} MPa): {paper.cycles:.4g}"
-    )
-    print(f"path: {d['path_file']}")
-    return 0
+    d["plots"] = [str(p) for p in plot_cage_growth(d, growth.workdir)]
+    atomic_write_text(growth.workdir / "cage_growth.json", json.dumps(d, indent=1))
+    return d
 
 
 def render_fronts(res, path: Path, mouth=None) -> Path:

@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+from workbench.commands.options import add_json_argument, add_no_progress_argument
+
 EXAMPLES = """examples:
   workbench study studies/crack_depth.toml --quick     the README's main job (a check of the chain)
   workbench study studies/crack_angle.toml --jobs 2 --json
@@ -45,10 +47,8 @@ def register(subparsers) -> None:
     p.add_argument(
         "--results", default="results", help="root folder of the results (default ./results)"
     )
-    p.add_argument("--no-progress", action="store_true", help="no progress bars")
-    p.add_argument(
-        "--json", action="store_true", help="print one JSON object: results_dir, cases, wall_s"
-    )
+    add_no_progress_argument(p, "no progress bars")
+    add_json_argument(p, "print one JSON object: results_dir, cases, wall_s")
     p.set_defaults(func=_run)
 
 
@@ -108,7 +108,7 @@ def summary_text(summary: dict) -> str:
 
 def main_for_study(toml_path, argv: list[str]) -> int:
     """Entry of the thin scripts ``studies/NAME.py``: ``workbench study NAME.toml *argv``."""
-    from workbench.command import run_registered
+    from workbench.commands.run import run_registered
 
     argv = list(argv)
     front = [a for a in argv if a in ("-v", "--verbose")]

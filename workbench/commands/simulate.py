@@ -21,6 +21,13 @@ import sys
 import time
 from dataclasses import replace
 
+from workbench.commands.options import (
+    add_json_argument,
+    add_mesh_arguments,
+    add_no_progress_argument,
+    config_from_args,
+    with_option_name,
+)
 from workbench.errors import ConfigError
 
 
@@ -32,45 +39,24 @@ def _positive_seconds(name: str, value):
     return value
 
 
-def check_operating_for_dynamics(cfg) -> None:
-    """``dynamics.quasistatic.check_operating_for_dynamics`` (the stage's check, kept here
-    under the name the command has always exported)."""
-    from workbench.dynamics.quasistatic import check_operating_for_dynamics as check
-
-    check(cfg)
-
-
-def _config(args):
-    from workbench.mesh.cli import config_from_args
-
-    return config_from_args(args)
-
-
-def reduced_cage_of(cfg, cache_dir=None, progress: bool = False):
-    """The flexible cage of ``cfg``: mesh -> FE -> Craig-Bampton (all cached by their stages)."""
-    return flexible_cage_of(cfg, cache_dir, progress)[1]
-
-
-def flexible_cage_of(cfg, cache_dir=None, progress: bool = False):
-    """(mesh, reduced cage) of ``cfg`` (``reduction.cache.reduced_cage_for_config``)."""
-    from workbench.reduction.cache import reduced_cage_for_config
-
-    return reduced_cage_for_config(cfg, cache_dir, progress)
-
-
-# DynamicsOptions field -> the simulate option that sets it (a refusal names what was typed)
+# config field -> the simulate option that sets it (a refusal names what was typed)
 _DYNAMICS_OPTIONS = {
-    "output_rate_hz": "--rate",
-    "duration_s": "--duration",
-    "warmup_s": "--warmup",
-    "modal_damping_ratio": "--damping",
-    "modes_cutoff_hz": "--modes-cutoff-hz",
-    "method": "--method",
+    f"dynamics.{f}": opt
+    for f, opt in (
+        ("output_rate_hz", "--rate"),
+        ("duration_s", "--duration"),
+        ("warmup_s", "--warmup"),
+        ("modal_damping_ratio", "--damping"),
+        ("modes_cutoff_hz", "--modes-cutoff-hz"),
+        ("method", "--method"),
+    )
 }
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    cfg = _config(args)
+    from workbench.dynamics.quasistatic import check_operating_for_dynamics
+
+    cfg = config_from_args(args)
     duration = _positive_seconds("--duration", args.duration)
     dyn_changes = {}
     if args.method:
@@ -90,10 +76,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         try:
             cfg.validate()  # the whole case: a ramp or a statistic may depend on the duration
         except ConfigError as err:
-            opt = _DYNAMICS_OPTIONS.get(err.field.removeprefix("dynamics."))
-            if opt is None or getattr(args, opt[2:].replace("-", "_"), None) is None:
-                raise
-            raise ConfigError(f"{opt} ({err.field})", err.value, err.limit) from None
+            raise with_option_name(err, args, _DYNAMICS_OPTIONS) from None
     check_operating_for_dynamics(cfg)
     from workbench.guards import check_output_file, check_simulation_size
 
@@ -101,13 +84,12 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     if args.output:  # before the run: a bad path must not cost the simulation
         check_output_file(args.output, "--output", (".nc", ".nc4"))
     from workbench.dynamics.simulate import simulate
+    from workbench.reduction.cache import reduced_cage_for_config
 
     progress = not (args.json or args.no_progress)
     t0 = time.perf_counter()
     mesh, reduced = (
-        (None, None)
-        if args.rigid_cage
-        else flexible_cage_of(cfg, getattr(args, "cache_dir", None), progress)
+        (None, None) if args.rigid_cage else reduced_cage_for_config(cfg, args.cache_dir, progress)
     )
     front_K = None
     if mesh is not None and mesh.crack_fronts:  # K along the front at every step
@@ -187,8 +169,6 @@ def register(subparsers) -> None:
         description="Simulate the bearing (default: the N1013 preset) and report cage speed, slip, orbit and"
         " crack-root stress. Units: seconds, r/min, MPa.",
     )
-    from workbench.mesh.cli import add_mesh_arguments
-
     add_mesh_arguments(p)
     p.add_argument(
         "--duration",
@@ -221,13 +201,14 @@ def register(subparsers) -> None:
         help="rigid-cage warm-up (s) before the flexible cage starts; default dynamics.warmup_s",
     )
     p.add_argument("--output", "-o", metavar="FILE.nc", help="save the result dataset (netCDF)")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_json_argument(p)
+    add_no_progress_argument(p)
     p.set_defaults(func=cmd_simulate)
 
 
 def _root_stress_summary(res):
-    # imported here: ``workbench simulate --help`` starts without the post stage (scipy)
+    # the post stage's summaries (a command sits on top of every stage); imported here:
+    # ``workbench simulate --help`` starts without the post stage (scipy)
     from workbench.post.history import root_stress_summary
 
     return root_stress_summary(res)
@@ -240,6 +221,6 @@ def _K_summary(res):
 
 
 if __name__ == "__main__":  # pragma: no cover
-    from workbench.command import run_registered
+    from workbench.commands.run import run_registered
 
     sys.exit(run_registered([register], ["simulate", *sys.argv[1:]]))

@@ -9,6 +9,13 @@ from dataclasses import replace
 
 import numpy as np
 
+from workbench.commands.options import (
+    add_cache_folder_argument,
+    add_json_argument,
+    add_mesh_arguments,
+    config_from_args,
+)
+
 
 def reduction_options_from_args(cfg, args: argparse.Namespace):
     """cfg.reduction with the command-line overrides applied and validated."""
@@ -39,7 +46,6 @@ def reduction_options_from_args(cfg, args: argparse.Namespace):
 
 def cmd_reduce(args: argparse.Namespace) -> int:
     from workbench.mesh.cache import build_cage_mesh
-    from workbench.mesh.cli import config_from_args
     from workbench.reduction.cache import reduce_cached
 
     t0 = time.perf_counter()
@@ -108,8 +114,6 @@ def cmd_reduce(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    from workbench.mesh.cli import add_cache_folder_argument, add_mesh_arguments
-
     p = subparsers.add_parser(
         "reduce",
         help="Craig-Bampton reduction of the cage (cached)",
@@ -157,5 +161,5 @@ def register(subparsers) -> None:
         default=None,
         help="also write the model for Exudyn's ObjectFFRFreducedOrder into DIR (docs/interop.md)",
     )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_argument(p)
     p.set_defaults(func=cmd_reduce)

@@ -15,6 +15,7 @@ import json
 import sys
 import time
 
+from workbench.commands.options import add_json_argument, add_no_progress_argument
 from workbench.config.core import atomic_write_text
 from workbench.errors import ConfigError
 
@@ -33,7 +34,7 @@ def register(subparsers) -> None:
         metavar="PATTERN",
         help="glob or substring of case names, comma-separated (e.g. 'life.*,fe.patch*')",
     )
-    p.add_argument("--json", action="store_true", help="print a JSON list of check records")
+    add_json_argument(p, "print a JSON list of check records")
     p.add_argument(
         "--list", action="store_true", help="list the selected cases without running them"
     )
@@ -53,7 +54,7 @@ def register(subparsers) -> None:
         help="commit to print in the manual page (default: git rev-parse HEAD of this package;"
         " for runs from an exported tree, e.g. git archive HEAD)",
     )
-    p.add_argument("--no-progress", action="store_true", help="no progress lines on stderr")
+    add_no_progress_argument(p, "no progress lines on stderr")
     p.add_argument(
         "--jobs",
         type=int,

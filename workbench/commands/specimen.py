@@ -14,6 +14,7 @@ import json
 import math
 import sys
 
+from workbench.commands.options import add_force_argument, add_json_argument
 from workbench.errors import ConfigError
 
 
@@ -33,8 +34,8 @@ def _common(p, tip_default: float) -> None:
         default="extrapolation",
         help="K by displacement extrapolation (default) or by the interaction (M-) integral",
     )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.add_argument("--force", action="store_true", help="run even when the size estimate is over")
+    add_json_argument(p)
+    add_force_argument(p, "run even when the size estimate is over")
 
 
 def register(subparsers) -> None:

@@ -8,13 +8,13 @@ import math
 import sys
 import time
 
+from workbench.commands.options import add_json_argument, add_mesh_arguments, config_from_args
 from workbench.errors import ConfigError
 
 
 def cmd_modes(args: argparse.Namespace) -> int:
     from workbench.fe.model import FEModel
     from workbench.mesh.cache import build_cage_mesh
-    from workbench.mesh.cli import config_from_args
 
     count = args.count
     if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= 500:
@@ -73,8 +73,6 @@ def cmd_modes(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    from workbench.mesh.cli import add_mesh_arguments
-
     p = subparsers.add_parser(
         "modes",
         help="free-free natural frequencies of the cage",
@@ -103,5 +101,5 @@ def register(subparsers) -> None:
         metavar="HZ",
         help="frequency below which a mode is counted as rigid (default 1 Hz)",
     )
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_argument(p)
     p.set_defaults(func=cmd_modes)
