@@ -1,20 +1,14 @@
 """``workbench grow``: incremental crack growth with remeshing (``fracture.growth``).
 
-``workbench grow specimen sent --a-over-w A0 --to A1``: the SENT specimen
-(``fracture.specimen_growth.grow_sent``; interaction-integral K along the front, MTS kink,
-Paris advance, remesh) at constant amplitude (R = 0, the traction ``--stress`` at the maximum
-load). With ``--json`` one object is printed with the keys ``a_mm`` (list), ``cycles`` (list,
-cumulative), ``K_I_max`` (list, MPa sqrt m), ``kink_deg`` (list), ``stop_reason`` ("target",
-"K_C", "ligament" or "steps") and ``path_file`` (the NPZ with the fronts and K of every step),
-plus ``cycles_reference``: the numerical integral of the Paris law with Tada's F(a/W) between
-the same crack lengths (a public interface). Steps are saved in ``--workdir`` (default
-``$WORKBENCH_CACHE/grow/<name>`` or ``./grow/<name>``) and a rerun resumes from them.
-
-``workbench grow cage [case options] [--da MM] [--steps N] [--dataset FILE] [--json]``
-grows the cage's crack (``fracture.cage_growth.grow_cage_crack``: static pocket load case, or
-with ``--dataset`` the bearing chain's loads; ``load_source`` says which). Same JSON keys, plus
-Y_fe (K_I/(sigma_ref sqrt(pi a)) per step), Tada's edge-strip tension and bending factors, the
-paper's 1.1215, sigma_ref and the paper-form life (``fracture.cage_growth``).
+``workbench grow specimen sent --a-over-w A0 --to A1``: the SENT specimen at constant amplitude
+(``fracture.specimen_growth.grow_sent``); ``workbench grow cage [case options]``: the cage's
+crack under the static pocket load case or, with ``--dataset``, the bearing chain's loads
+(``fracture.cage_growth``). ``--json`` prints the record of the run, one object (a public
+interface; its keys are listed in those two modules): ``a_mm``, ``cycles``, ``K_I_max``,
+``kink_deg``, ``stop_reason``, ``path_file``, ``cycles_reference`` (SENT), ``Y_fe``,
+``sigma_ref_mpa``, ``life_paper_form_cycles``, ``load_source``, ... (cage). Steps are saved in
+``--workdir`` (default ``$WORKBENCH_CACHE/grow/<name>`` or ``./grow/<name>``) and a rerun
+resumes from them.
 """
 
 from __future__ import annotations

@@ -39,38 +39,28 @@ def _positive_seconds(name: str, value):
     return value
 
 
-# config field -> the simulate option that sets it (a refusal names what was typed)
-_DYNAMICS_OPTIONS = {
-    f"dynamics.{f}": opt
-    for f, opt in (
-        ("output_rate_hz", "--rate"),
-        ("duration_s", "--duration"),
-        ("warmup_s", "--warmup"),
-        ("modal_damping_ratio", "--damping"),
-        ("modes_cutoff_hz", "--modes-cutoff-hz"),
-        ("method", "--method"),
-    )
+# DynamicsOptions field -> the simulate option that sets it (a refusal names what was typed)
+_DYNAMICS_FIELDS = {
+    "output_rate_hz": "--rate",
+    "duration_s": "--duration",
+    "warmup_s": "--warmup",
+    "modal_damping_ratio": "--damping",
+    "modes_cutoff_hz": "--modes-cutoff-hz",
+    "method": "--method",
 }
+_DYNAMICS_OPTIONS = {f"dynamics.{f}": opt for f, opt in _DYNAMICS_FIELDS.items()}
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
     from workbench.dynamics.quasistatic import check_operating_for_dynamics
 
     cfg = config_from_args(args)
-    duration = _positive_seconds("--duration", args.duration)
-    dyn_changes = {}
-    if args.method:
-        dyn_changes["method"] = args.method
-    if args.rate is not None:
-        dyn_changes["output_rate_hz"] = args.rate
-    if duration is not None:
-        dyn_changes["duration_s"] = duration
-    if args.modes_cutoff_hz is not None:
-        dyn_changes["modes_cutoff_hz"] = args.modes_cutoff_hz
-    if args.damping is not None:
-        dyn_changes["modal_damping_ratio"] = args.damping
-    if args.warmup is not None:
-        dyn_changes["warmup_s"] = args.warmup
+    _positive_seconds("--duration", args.duration)
+    dyn_changes = {
+        f: getattr(args, opt[2:].replace("-", "_"))
+        for f, opt in _DYNAMICS_FIELDS.items()
+        if getattr(args, opt[2:].replace("-", "_")) is not None
+    }
     if dyn_changes:
         cfg = replace(cfg, dynamics=replace(cfg.dynamics, **dyn_changes))
         try:
