@@ -8,7 +8,8 @@
 - ``add_json_argument``, ``add_no_progress_argument``, ``add_force_argument``: the flags of the
   same name, with their usual help (a command may give its own help line).
 
-Only argparse and the configuration stage are imported here (``CMD --help`` starts at once).
+Only argparse is imported at the top (``CMD --help`` starts at once; ``study``, ``verify`` and
+``config`` take only the flags); the configuration stage when the case options are used.
 """
 
 from __future__ import annotations
@@ -16,8 +17,6 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from workbench.config.core import load_toml
-from workbench.config.model import CRACK_LOCATIONS, WorkbenchConfig, n1013
 from workbench.errors import ConfigError
 
 _CRACK_OPTIONS = {  # CLI dest -> CrackSpec field
@@ -51,6 +50,8 @@ def add_force_argument(parser, help: str = FORCE_HELP) -> None:
 
 def add_mesh_arguments(parser: argparse.ArgumentParser) -> None:
     """Options that define the cage, its crack and the mesh (units in the names)."""
+    from workbench.config.model import CRACK_LOCATIONS
+
     g = parser.add_argument_group("case, crack and mesh")
     g.add_argument(
         "config", nargs="?", default=None, help="case TOML file (default: the n1013 preset)"
@@ -89,8 +90,11 @@ def add_cache_folder_argument(parser, flag: str, what: str, default: str) -> Non
     parser.add_argument(flag, default=None, metavar="DIR", help=f"{what} (default {default})")
 
 
-def config_from_args(args: argparse.Namespace) -> WorkbenchConfig:
-    """The validated case the options describe (preset or TOML, then overrides)."""
+def config_from_args(args: argparse.Namespace):
+    """The validated ``WorkbenchConfig`` the options describe (preset or TOML, then overrides)."""
+    from workbench.config.core import load_toml
+    from workbench.config.model import WorkbenchConfig, n1013
+
     if args.config and args.config_file:
         raise ConfigError(
             "--config", args.config_file, f"give the case file once (also got {args.config!r})"
