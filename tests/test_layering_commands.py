@@ -105,3 +105,14 @@ def test_command_defaults_agree_with_the_fracture_stage():
 
     assert grow.CAGE_FORCE_N == cage_growth.CAGE_FORCE_N
     assert grow.GROWTH_FRONT_ZONE_FACTOR == cage_growth.GROWTH_FRONT_ZONE_FACTOR
+
+
+def test_the_console_script_is_the_wings_main():
+    import tomllib
+
+    from workbench.commands import main as dispatcher
+
+    scripts = tomllib.loads((ROOT.parent / "pyproject.toml").read_text())["project"]["scripts"]
+    module, _, name = scripts["workbench"].partition(":")
+    assert (module, name) == ("workbench.commands.main", "main")
+    assert getattr(dispatcher, name) is dispatcher.main
