@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from workbench.cli import main
+from workbench.commands.main import main
 from workbench.storage.caches import cache_folders, cache_info, prune_caches
 
 DAY = 86400.0

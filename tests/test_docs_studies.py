@@ -73,7 +73,7 @@ def test_the_example_case_tables_pass_config_check(tmp_path):
     path = tmp_path / "case.toml"
     path.write_text(case, encoding="utf-8")
     run = subprocess.run(
-        [sys.executable, "-m", "workbench.cli", "config", "check", str(path)],
+        [sys.executable, "-m", "workbench.commands", "config", "check", str(path)],
         capture_output=True,
         text=True,
         cwd=tmp_path,

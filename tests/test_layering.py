@@ -10,8 +10,8 @@ Four rules (docs/architecture.md, "Layers and the import rules"):
 4. **The verify catalogue is true.** Every module that ``workbench/verify/core.py``
    ``CASE_IMPORTS`` lists exists, and every ``cases_*.py`` is listed.
 
-Today's tree breaks rules 1-3 in a few known places, which other work of issue 24 removes:
-they are listed in ``KNOWN_TODAY``, so that any *new* violation fails; an entry that no longer
+A known violation would be listed in ``KNOWN_TODAY`` (empty now), so that any *new* violation
+fails; an entry that no longer
 occurs fails too (``test_known_today_entries_still_occur``), so the list only shrinks. The
 scanner itself is tested on a tiny synthetic package (``test_scanner_*``), and once on a copy
 of the real tree with one bad import added, to show the rules can fail.
@@ -56,31 +56,12 @@ IMPORTS_AT_MOST = {"interop": "fe"}
 # Any module may import it; its own deferred imports are not edges of the graph.
 ROOT_PACKAGE = "workbench"
 
-# Known violations of today's tree, each removed by a move of issue 24 being made by other
-# work today (the lead empties this list after merging; any other violation fails now):
-#   - every ``cli*.py`` moves to ``workbench/commands/`` (issue 24 item 1), which removes the
-#     command-layer entries and ``dynamics/cli.py`` -> ``post.history`` / ``fracture.sif``;
-#   - size estimates move from ``guards.py`` into their stages, and the atomic writes from
-#     ``config/core.py`` into one storage module of the base layer (item 6);
-#   - the circles ``root_stress`` <-> ``root_stress_kernel`` and ``report`` <-> ``study``
-#     are opened (items 3 and 7).
-# The verify registry (``verify.core`` imports the case modules inside the ``CASE_IMPORTS``
-# functions, the case modules import ``verify.core`` for ``case`` / ``Check``) closes a circle
-# that no work of today opens; its edges, exactly those, are left out of rule 3 (below).
-KNOWN_TODAY: frozenset[tuple] = frozenset(
-    {
-        # rule 1, stage order: (rule, importer, imported)
-        ("order", "workbench.dynamics.cli", "workbench.post.history"),  # simulate --json summary
-        ("order", "workbench.dynamics.cli", "workbench.fracture.sif"),  # simulate --json K
-        ("order", "workbench.reduction.cli", "workbench.interop.exudyn"),  # reduce --exudyn
-        # rule 2, a module outside the commands imports a command module
-        ("command", "workbench.caches", "workbench.mesh.cli"),  # add_cache_folder_argument
-        ("command", "workbench.study.convergence", "workbench.dynamics.cli"),  # reduced_cage_of
-        ("command", "workbench.study.convergence", "workbench.mesh.cli"),  # config_from_args
-        ("command", "workbench.study.report", "workbench.config.cli"),  # PRESET_SOURCES
-        # rule 3, circles: (rule, the modules of the circle, sorted)
-    }
-)
+# Known violations, each to be removed by later work (empty since the issue-24 moves merged:
+# the commands wing, the storage layer, the stage size estimates and both circles); any other
+# violation fails now. The verify registry (``verify.core`` imports the case modules inside the
+# ``CASE_IMPORTS`` functions, the case modules import ``verify.core`` for ``case`` / ``Check``)
+# closes a circle that is left out of rule 3 (below).
+KNOWN_TODAY: frozenset[tuple] = frozenset()
 
 # The verify registry's edges, ``verify.core`` -> each module ``CASE_IMPORTS`` lists: left out
 # of rule 3 only (any other import closing a circle through ``verify`` is still found). To
@@ -318,7 +299,7 @@ def test_a_bad_import_in_a_copy_of_the_tree_fails(tmp_path, found):
     shutil.copytree(ROOT, copy, ignore=shutil.ignore_patterns("__pycache__"))
     (copy / "mesh" / "_bad.py").write_text(
         "from workbench.mesh.model import Mesh\n\n\n"
-        "def _late():\n    from workbench.study import pipeline\n    from workbench.mesh import cli\n",
+        "def _late():\n    from workbench.study import pipeline\n    from workbench.commands import mesh\n",
         encoding="utf-8",
     )
     (copy / "fracture" / "_bad_a.py").write_text("from workbench.fracture import _bad_b\n")
@@ -328,7 +309,7 @@ def test_a_bad_import_in_a_copy_of_the_tree_fails(tmp_path, found):
     new = violations(copy, registry=REGISTRY) - found
     assert new == {
         ("order", "workbench.mesh._bad", "workbench.study.pipeline"),
-        ("command", "workbench.mesh._bad", "workbench.mesh.cli"),
+        ("command", "workbench.mesh._bad", "workbench.commands.mesh"),
         ("circle", ("workbench.fracture._bad_a", "workbench.fracture._bad_b")),
     }
 

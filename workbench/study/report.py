@@ -19,7 +19,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from workbench.config.cli import PRESET_SOURCES as _PRESET_SOURCES
+from workbench.config.template import PRESET_SOURCES as _PRESET_SOURCES
 from workbench.storage import atomic_write_text
 from workbench.study.study import get_param
 

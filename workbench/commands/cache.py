@@ -1,4 +1,7 @@
-"""``workbench cache info|prune``: the command over ``workbench.storage.caches``."""
+"""``workbench cache info|prune``: show or trim the stage caches (``workbench.storage.caches``).
+
+JSON keys: those of ``caches.cache_info()`` (info) and ``caches.prune_caches()`` (prune).
+"""
 
 from __future__ import annotations
 
@@ -7,6 +10,7 @@ import json
 import os
 import sys
 
+from workbench.commands.options import add_cache_folder_argument, add_json_argument
 from workbench.storage.caches import DEFAULT_GRACE_MINUTES, cache_info, prune_caches
 
 
@@ -70,8 +74,6 @@ def cmd_cache(args: argparse.Namespace) -> int:
 
 
 def register(subparsers) -> None:
-    from workbench.mesh.cli import add_cache_folder_argument
-
     p = subparsers.add_parser(
         "cache",
         help="show or trim the stage caches (mesh, reduction, study dynamics/post)",
@@ -100,5 +102,5 @@ def register(subparsers) -> None:
         help=f"prune: never remove an entry written in the last MIN minutes (default {DEFAULT_GRACE_MINUTES:g})",
     )
     p.add_argument("--dry-run", action="store_true", help="prune: list, remove nothing")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_json_argument(p)
     p.set_defaults(func=cmd_cache)
