@@ -63,19 +63,46 @@ def _init(args) -> int:
 
 
 def _check(args) -> int:
+    """A case file, or a study file (a ``[study]`` table): the study is loaded as
+    ``workbench study`` loads it, full and quick, with every case's config validated and the
+    checks ``simulate`` makes (a case that would fail is named with its reason)."""
     import json
 
     from workbench.config import WorkbenchConfig, load_toml
+    from workbench.config.core import read_toml_file
 
-    cfg = load_toml(WorkbenchConfig, args.config)  # validates; ConfigError names the field
-    diff = changed_fields(cfg, preset("n1013"))
-    if args.json:
-        print(json.dumps({"config": args.config, "valid": True, "changed": diff}, default=str))
+    study = None
+    if "study" in read_toml_file(args.config):
+        from workbench.study.study import load_study
+
+        study = {q: load_study(args.config, quick=q) for q in (False, True)}
+        cfg = study[False].base
     else:
-        print(f"{args.config}: valid; {len(diff)} field(s) differ from the n1013 preset")
+        cfg = load_toml(WorkbenchConfig, args.config)  # validates; ConfigError names the field
+    diff = changed_fields(cfg, preset("n1013"))
+    out: dict = {"config": args.config, "valid": True, "changed": diff}
+    if study is not None:
+        out["study"] = {
+            ("quick" if q else "full"): {
+                "name": s.results_name,
+                "cases": len(s.cases),
+                "invalid_cases": {c.label: c.config_error for c in s.cases if c.config_error},
+            }
+            for q, s in study.items()
+        }
+        out["valid"] = not any(v["invalid_cases"] for v in out["study"].values())
+    if args.json:
+        print(json.dumps(out, default=str))
+    else:
+        what = "study file" if study else "valid"
+        print(f"{args.config}: {what}; {len(diff)} field(s) differ from the n1013 preset")
         for name, v, b in diff:
             print(f"  {name} = {v!r}  (preset {b!r})")
-    return 0
+        for kind, info in (out.get("study") or {}).items():
+            print(f"  {kind}: {info['cases']} case(s) in results/{info['name']}/")
+            for label, why in info["invalid_cases"].items():
+                print(f"    {label}: {why}")
+    return 0 if out["valid"] else 2
 
 
 if __name__ == "__main__":
