@@ -63,6 +63,15 @@ MPA_SQRT_M = 1e6  # Pa*sqrt(m) per MPa*sqrt(m)
 # 2.5 %); 3.5 on a SENT graded like the cage (K 9 % low), 1.4 on the cage mesh
 # (docs/theory/fracture.md). Below it a warning is logged and kept in ``meta``.
 MIN_R_OVER_H = 4.0
+# Sharp fronts, integer window: the far end of the fit window at most this fraction of the
+# ligament ahead of the station (the distance along e1 to the body's surface), but at least
+# MIN_FIT_SPAN_ELEMENTS element sizes beyond its start (three fitted terms need three
+# elements of data). The near-tip expansion K + b r + ... holds over a fraction of the
+# shorter of crack and ligament; on the cage's 0.47 mm ligament K*(r) bends away from it
+# beyond about half of it (docs/theory/fracture.md, "The window on a short ligament":
+# measured against the interaction integral, fractions 0.4-1.0 of the ligament).
+LIGAMENT_FRACTION = 0.5
+MIN_FIT_SPAN_ELEMENTS = 3.0
 
 log = logging.getLogger(__name__)
 
@@ -336,12 +345,20 @@ class _StationSamples:
     r_over_h: float = math.nan
 
 
-def _station_samples(mesh, cf, k, R, samplers, all_faces, window, exclude_first, samples):
-    """Where station ``k`` samples the face jump (``stress_intensity``, ``sif_operator``)."""
+def _station_samples(
+    mesh, cf, k, R, samplers, all_faces, window, exclude_first, samples, r_cap=math.inf
+):
+    """Where station ``k`` samples the face jump (``stress_intensity``, ``sif_operator``).
+
+    ``r_cap``: the far end an integer window may reach at most (m; ``ligament_fraction`` x
+    the ligament ahead of the station, inf: no bound), kept at least
+    ``MIN_FIT_SPAN_ELEMENTS`` element sizes beyond the window's start."""
     x_s = cf.points[k]
     if isinstance(window, (int, np.integer)):
         h = _local_size(mesh.points, all_faces, int(cf.nodes[k]))
         r_lo, r_hi = (2.0 * h if exclude_first else h), window * h
+        if math.isfinite(r_cap):
+            r_hi = min(r_hi, max(r_cap, r_lo + MIN_FIT_SPAN_ELEMENTS * h))
     else:
         r_lo, r_hi = window
         h = r_lo
@@ -361,6 +378,83 @@ def _station_samples(mesh, cf, k, R, samplers, all_faces, window, exclude_first,
             grading = h_far / h_near
             r_over_h = r[np.flatnonzero(ok)[-1]] / h_far
     return _StationSamples(r, tuple(faces), ok, h, R, grading, r_over_h)
+
+
+def _boundary_triangles(tets: np.ndarray) -> np.ndarray:
+    """(k, 3) the faces of ``tets`` that belong to one tetrahedron only (its boundary)."""
+    f = np.concatenate(
+        [tets[:, [1, 2, 3]], tets[:, [0, 3, 2]], tets[:, [0, 1, 3]], tets[:, [0, 2, 1]]]
+    )
+    key = np.sort(f, axis=1)
+    order = np.lexsort(key.T[::-1])
+    key = key[order]
+    new = np.ones(len(key) + 1, dtype=bool)
+    new[1:-1] = np.any(key[1:] != key[:-1], axis=1)
+    start = np.flatnonzero(new[:-1])
+    counts = np.diff(np.flatnonzero(new))
+    return f[order[start[counts == 1]]]
+
+
+def front_ligament(mesh: Mesh, front_index: int = 0, reach: float | None = None) -> np.ndarray:
+    """(ns,) the ligament ahead of each station of front ``front_index``: the distance along
+    its e1 (the direction of crack advance) from the station to the first boundary surface of
+    the body (m), inf where none lies within ``reach`` (m; default: the whole body).
+
+    A ray cast (Moller & Trumbore 1997) against the boundary triangles of the elements near
+    the front; hits closer than half the station's element size (the front's own faces, a
+    free surface the end stations lie on) are ignored."""
+    cf = mesh.crack_fronts[front_index]
+    P, tets = mesh.points, mesh.tets
+    if reach is None:
+        sel = tets
+    else:
+        from scipy.spatial import cKDTree
+
+        d, _ = cKDTree(cf.points).query(P, distance_upper_bound=2.0 * reach)
+        sel = tets[np.any(np.isfinite(d)[tets], axis=1)]
+    tri = _boundary_triangles(sel)
+    a, b, c = P[tri[:, 0]], P[tri[:, 1]], P[tri[:, 2]]
+    e1, e2 = b - a, c - a
+    seg = np.linalg.norm(np.diff(cf.points, axis=0), axis=1)
+    h_min = 0.5 * float(np.median(seg)) if seg.size else 0.0
+    out = np.full(len(cf.points), np.inf)
+    for k, (x, d) in enumerate(zip(cf.points, cf.e1, strict=True)):
+        pv = np.cross(d, e2)
+        det = np.einsum("ij,ij->i", e1, pv)
+        ok = np.abs(det) > 1e-12 * np.einsum("ij,ij->i", e1, e1)
+        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+        tv = x - a
+        u = np.einsum("ij,ij->i", tv, pv) * inv
+        qv = np.cross(tv, e1)
+        v = (qv @ d) * inv
+        t = np.einsum("ij,ij->i", e2, qv) * inv
+        hit = ok & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > h_min)
+        if reach is not None:
+            hit &= t <= reach
+        if hit.any():
+            out[k] = float(t[hit].min())
+    return out
+
+
+def _window_plan(mesh, front_index, window, exclude_first, ligament_fraction):
+    """(exclude_first, r_cap (ns,)) of an extraction: ``exclude_first`` None = True for a slot,
+    False for a sharp front (its c h/r term models the first element's deficit); r_cap =
+    ``ligament_fraction`` x the ligament ahead of each station for a sharp front and an
+    integer window, else inf."""
+    cf = mesh.crack_fronts[front_index]
+    excl = (not cf.sharp) if exclude_first is None else bool(exclude_first)
+    ns = len(cf.points)
+    if ligament_fraction is None or not cf.sharp or not isinstance(window, (int, np.integer)):
+        return excl, np.full(ns, np.inf)
+    if not (math.isfinite(ligament_fraction) and ligament_fraction > 0):
+        raise ConfigError(
+            "ligament_fraction", ligament_fraction, "must be a positive number or None"
+        )
+    seg = np.linalg.norm(np.diff(cf.points, axis=0), axis=1)
+    h = float(np.max(seg)) if seg.size else 0.0
+    # the bound matters only where fraction x ligament < window x h
+    reach = 2.0 * window * max(h, 1e-12) / ligament_fraction
+    return excl, ligament_fraction * front_ligament(mesh, front_index, reach)
 
 
 def _arc_length(points: np.ndarray) -> np.ndarray:
@@ -439,11 +533,12 @@ def sif_operator(
     E: float | None = None,
     nu: float | None = None,
     window: tuple[float, float] | int = 20,
-    exclude_first: bool = True,
+    exclude_first: bool | None = None,
     plane: str = "strain",
     jump_factor: float = 2.0,
     fit: str = "linear+1/r",
     samples: int = 24,
+    ligament_fraction: float | None = LIGAMENT_FRACTION,
 ) -> SIFOperator:
     """The ``SIFOperator`` G of ``stress_intensity`` with the same options: G u equals
     ``stress_intensity(mesh, u, ...)``'s K at every station with a fit.
@@ -468,9 +563,10 @@ def sif_operator(
     valid = np.zeros(ns, dtype=bool)
     # output row order (K_I, K_II, K_III) = local axes (e2, e1, e3)
     out_of_axis = {1: 0, 0: 1, 2: 2}
+    exclude_first, r_cap = _window_plan(mesh, front_index, window, exclude_first, ligament_fraction)
     for k in range(ns):
         smp = _station_samples(
-            mesh, cf, k, R_all[k], samplers, all_faces, window, exclude_first, samples
+            mesh, cf, k, R_all[k], samplers, all_faces, window, exclude_first, samples, r_cap[k]
         )
         ok = smp.ok
         if ok.sum() < 4:
@@ -502,6 +598,7 @@ def sif_operator(
         "front_index": front_index,
         "window": window if not isinstance(window, tuple) else list(window),
         "exclude_first": exclude_first,
+        "ligament_fraction": ligament_fraction,
         "fit": fit,
         "plane": plane,
         "jump_factor": float(jump_factor),
@@ -540,11 +637,12 @@ def stress_intensity(
     E: float | None = None,
     nu: float | None = None,
     window: tuple[float, float] | int = 20,
-    exclude_first: bool = True,
+    exclude_first: bool | None = None,
     plane: str = "strain",
     jump_factor: float = 2.0,
     fit: str = "linear+1/r",
     samples: int = 24,
+    ligament_fraction: float | None = LIGAMENT_FRACTION,
     stations: np.ndarray | None = None,
 ) -> SIFResult:
     """K_I, K_II, K_III at every station of ``mesh.crack_fronts[front_index]``.
@@ -559,7 +657,14 @@ def stress_intensity(
                    below about a/2 (a = crack size): the line K + b r only describes
                    the near field.
     exclude_first: with an integer window, leave the first element behind the front out
-                   of the fit (its linear displacement cannot follow r^(1/2)).
+                   of the fit (its linear displacement cannot follow r^(1/2)). None
+                   (default): False for a sharp front, whose c h/r term models that
+                   element's deficit (measured against the interaction integral on the
+                   cage, docs/theory/fracture.md); True for a slot (no singularity to model).
+    ligament_fraction: sharp front and integer window: the window ends at most at this
+                   fraction of the ligament ahead of the station (``front_ligament``), and
+                   at least ``MIN_FIT_SPAN_ELEMENTS`` elements beyond its start; None: no
+                   bound (the window of before).
     fit:           "linear": K*(r) = K + b r (Chan, Tuba & Wilson 1970), or
                    "linear+1/r" (default): K*(r) = K + b r + c h/r. With linear
                    tetrahedra the computed K*(r) falls short of the exact one by a
@@ -591,9 +696,10 @@ def stress_intensity(
     nsamp = np.zeros(ns, dtype=np.int64)
     grading = np.full(ns, np.nan)
     r_over_h = np.full(ns, np.nan)
+    exclude_first, r_cap = _window_plan(mesh, front_index, window, exclude_first, ligament_fraction)
     for k in idx:
         smp = _station_samples(
-            mesh, cf, k, R_all[k], samplers, all_faces, window, exclude_first, samples
+            mesh, cf, k, R_all[k], samplers, all_faces, window, exclude_first, samples, r_cap[k]
         )
         r, ok, h, R = smp.r, smp.ok, smp.h, smp.R
         jump = np.zeros((samples, 3))
@@ -645,6 +751,7 @@ def stress_intensity(
             "front_index": front_index,
             "window": window if not isinstance(window, tuple) else list(window),
             "exclude_first": exclude_first,
+            "ligament_fraction": ligament_fraction,
             "fit": fit,
             **meta_extra,
         },
