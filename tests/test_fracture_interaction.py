@@ -7,12 +7,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from interaction_oracle import auxiliary_fields, m_integrand, station_sum
 
 from workbench.errors import ConfigError
 from workbench.fracture.interaction import (
-    auxiliary_fields,
+    _tet_rule,
     interaction_integral,
-    m_integrand,
     q_along,
     q_radial,
 )
@@ -160,15 +160,31 @@ def test_interaction_is_registered():
     assert sif_method("interaction_integral") is interaction_integral
 
 
-def test_compiled_kernel_equals_numpy_path():
-    """The numba station kernel and the numpy path give the same K (same sum, other order)."""
-    from workbench.fracture.interaction_kernel import HAVE_NUMBA
+def test_compiled_kernel_equals_the_numpy_oracle():
+    """The compiled station kernel (the package's one integrand) equals the numpy statement of
+    the same sum (tests/interaction_oracle.py) on random element data around a station: near
+    and far rules, both q bells and a plateau, plane strain and plane stress."""
+    from workbench.fe.assembly import lame_parameters
+    from workbench.fracture.interaction_kernel import station_integral
+    from workbench.fracture.sif import kolosov_kappa
 
-    if not HAVE_NUMBA:
-        pytest.skip("numba not installed")
-    mesh, u = _imposed(np.array([1.0e6, 0.4e6, 0.2e6]))
-    a = interaction_integral(mesh, u, 0, E=E, nu=NU, compiled=True, stations=[4, 8])
-    b = interaction_integral(mesh, u, 0, E=E, nu=NU, compiled=False, stations=[4, 8])
-    for name in ("K_I", "K_II", "K_III"):
-        np.testing.assert_allclose(getattr(a, name)[[4, 8]], getattr(b, name)[[4, 8]], rtol=1e-10)
-    np.testing.assert_array_equal(a.n_samples, b.n_samples)
+    rng = np.random.default_rng(7)
+    m = 60
+    X = rng.uniform(-1e-3, 1e-3, (m, 4, 3))
+    gu = rng.normal(size=(m, 3, 3)) * 1e-3
+    eps = 0.5 * (gu + np.swapaxes(gu, 1, 2))
+    lam, mu = lame_parameters(E, NU)
+    sig = 2 * mu * eps + lam * np.trace(eps, axis1=1, axis2=2)[:, None, None] * np.eye(3)
+    du1 = np.ascontiguousarray(gu[:, :, 0])
+    V = rng.uniform(1e-12, 2e-12, m)
+    near = rng.uniform(size=m) < 0.3
+    far, close = _tet_rule(2), _tet_rule(3)
+    for qpar in ([2e-4, 8e-4, 5e-4, 6e-4], [1e-4, 6e-4, -1.0, 4e-4]):
+        for plane in ("strain", "stress"):
+            nu33 = NU if plane == "strain" else 0.0
+            kappa = kolosov_kappa(NU, plane)
+            q = np.array(qpar)
+            got = station_integral(X, sig, eps, du1, V, near, *far, *close, q, mu, NU, kappa, nu33)
+            ref = station_sum(X, sig, eps, du1, V, near, far, close, qpar, mu, NU, plane)
+            np.testing.assert_allclose(got, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+            assert np.abs(ref).max() > 0

@@ -152,3 +152,40 @@ def test_graded_front_mesh_is_flagged():
         out[radius] = stress_intensity(m, u, 0, E=S.SPECIMEN_E, nu=S.SPECIMEN_NU, window=10).meta
     assert "warning" not in out[1.5]
     assert "warning" in out[0.15] and out[0.15]["r_over_h_at_window_end"] < 4.0
+
+
+def test_front_ligament_is_the_distance_ahead_to_the_surface():
+    """SENT a/W = 0.5, W = 20 mm: the ligament ahead of every interior station is W - a = 10 mm."""
+    from workbench.fracture.sif import front_ligament
+    from workbench.verify.cases_fracture import _sent
+
+    r = _sent(0.5, 1 / 40)
+    lig = front_ligament(r.mesh, 0)
+    W = r.params.get("width_mm", 20.0) * 1e-3
+    assert np.all(np.isfinite(lig))
+    np.testing.assert_allclose(lig[1:-1], W - 0.5 * W, rtol=1e-6)
+    # a reach shorter than the ligament finds no surface
+    assert np.all(np.isinf(front_ligament(r.mesh, 0, reach=0.5 * (W - 0.5 * W))[1:-1]))
+
+
+def test_ligament_fraction_bounds_the_window_and_changes_K():
+    """On the SENT a/W = 0.5 (h = a/40 = 0.25 mm, ligament 10 mm) the window [h, 20 h] ends at
+    half the ligament, so the default bound leaves it as it is; a quarter of the ligament ends
+    it at 10 h: another window, another K."""
+    from workbench.fracture.specimens import SPECIMEN_E, SPECIMEN_NU
+    from workbench.verify.cases_fracture import _sent
+
+    r = _sent(0.5, 1 / 40)
+    kw = dict(E=SPECIMEN_E, nu=SPECIMEN_NU, window=20)
+    full = stress_intensity(r.mesh, r.u, 0, ligament_fraction=None, **kw)
+    half = stress_intensity(r.mesh, r.u, 0, ligament_fraction=0.5, **kw)
+    quarter = stress_intensity(r.mesh, r.u, 0, ligament_fraction=0.25, **kw)
+    mid = len(full.s) // 2
+    assert quarter.window[mid, 1] < 0.6 * full.window[mid, 1]
+    assert half.window[mid, 1] == pytest.approx(full.window[mid, 1], rel=0.05)
+    assert abs(quarter.K_I[mid] / full.K_I[mid] - 1) > 1e-4
+    # the default starts the window at one element on a sharp front, at two with exclude_first
+    excl = stress_intensity(r.mesh, r.u, 0, exclude_first=True, **kw)
+    assert excl.window[mid, 0] == pytest.approx(2 * full.window[mid, 0], rel=0.05)
+    with pytest.raises(ConfigError, match="ligament_fraction"):
+        stress_intensity(r.mesh, r.u, 0, ligament_fraction=-1.0, **kw)

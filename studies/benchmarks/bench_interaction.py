@@ -5,7 +5,7 @@ run (``solve_linear_static``). For the plane-strain SENT (a/W = 0.3) at two
 near-tip sizes and the semicircular surface crack (free faces), prints the
 time of the mesh, the solve, the displacement extrapolation and the
 interaction integral over every front station (compiled kernel, after one
-warm-up call that loads numba's cache; and the numpy path), and the ratio
+warm-up call that loads numba's cache), and the ratio
 interaction / solve (goal <= 0.10, issue 13).
 
     python studies/benchmarks/bench_interaction.py
@@ -49,7 +49,7 @@ def _cases():
 
 def main() -> None:
     head = f"{'case':>13} {'nodes':>7} {'stations':>8} {'mesh s':>7} {'solve s':>8} {'extrap s':>8}"
-    print(head + f" {'M s':>7} {'M numpy s':>9} {'M/solve':>8}")
+    print(head + f" {'M s':>7} {'M/solve':>8}")
     warm = False
     for name, build, fixed in _cases():
         t0 = time.perf_counter()
@@ -66,12 +66,10 @@ def main() -> None:
         t4 = time.perf_counter()
         interaction_integral(mesh, u, 0, E=SPECIMEN_E, nu=SPECIMEN_NU)
         t5 = time.perf_counter()
-        interaction_integral(mesh, u, 0, E=SPECIMEN_E, nu=SPECIMEN_NU, compiled=False)
-        t6 = time.perf_counter()
         ns = len(mesh.crack_fronts[0].points)
         print(
             f"{name:>13} {mesh.n_nodes:7d} {ns:8d} {t1 - t0:7.2f} {t2 - t1:8.2f} {t3 - t2:8.3f}"
-            f" {t5 - t4:7.3f} {t6 - t5:9.3f} {(t5 - t4) / (t2 - t1):8.3f}"
+            f" {t5 - t4:7.3f} {(t5 - t4) / (t2 - t1):8.3f}"
         )
 
 

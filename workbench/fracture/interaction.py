@@ -39,7 +39,9 @@ difference between the front and its tangent, L^2 / 2 rho, is a small
 fraction of the element size). The integrand is evaluated at the points of
 a Gauss rule of each tetrahedron (actual fields constant on P1 elements;
 the r^-1/2 auxiliary fields vary inside, so elements near the front take a
-higher-order rule).
+higher-order rule). The integrand, with the Williams fields, is written once, in the
+compiled station kernel (``interaction_kernel.station_integral``); this module plans the
+domains and the virtual advance area A_q.
 """
 
 from __future__ import annotations
@@ -100,145 +102,6 @@ def _tet_rule(order: int) -> tuple[np.ndarray, np.ndarray]:
         pts = np.concatenate([p4 @ np.array(c) for c in children])
         return pts, np.full(len(pts), 0.25 / 8)
     raise ConfigError("quadrature", order, "must be 1, 2 or 3")
-
-
-# ----------------------------------------------------------------- auxiliary fields
-def williams_displacement_gradient(
-    x1: np.ndarray, x2: np.ndarray, mu: float, kappa: float
-) -> np.ndarray:
-    """Gradient d u^a_i / d x_j (..., 3 modes, 3, 3) of the unit-K near-tip fields.
-
-    Modes I, II, III with K = 1 Pa sqrt m, local frame (x1 ahead, x2 normal,
-    x3 along the front); u = sqrt(r) f(theta) with (Anderson 2017, Table 2.3)
-
-        I:   f_1 = c cos(t/2) (kappa - cos t),       f_2 = c sin(t/2) (kappa - cos t)
-        II:  f_1 = c sin(t/2) (kappa + 2 + cos t),   f_2 = -c cos(t/2) (kappa - 2 + cos t)
-        III: f_3 = (2/mu) / sqrt(2 pi) sin(t/2),     c = 1 / (2 mu sqrt(2 pi)),
-
-    and du/dx1 = r^-1/2 (cos t f/2 - sin t f'), du/dx2 = r^-1/2 (sin t f/2 + cos t f').
-    theta = atan2(x2, x1) in (-pi, pi]: the faces are theta = +-pi.
-    """
-    r = np.hypot(x1, x2)
-    t = np.arctan2(x2, x1)
-    c = 1.0 / (2.0 * mu * math.sqrt(2.0 * math.pi))
-    ch, sh, ct, st = np.cos(t / 2), np.sin(t / 2), np.cos(t), np.sin(t)
-    f = np.zeros(x1.shape + (3, 3))  # mode, component
-    fp = np.zeros_like(f)
-    f[..., 0, 0] = c * ch * (kappa - ct)
-    f[..., 0, 1] = c * sh * (kappa - ct)
-    fp[..., 0, 0] = c * (-0.5 * sh * (kappa - ct) + ch * st)
-    fp[..., 0, 1] = c * (0.5 * ch * (kappa - ct) + sh * st)
-    f[..., 1, 0] = c * sh * (kappa + 2 + ct)
-    f[..., 1, 1] = -c * ch * (kappa - 2 + ct)
-    fp[..., 1, 0] = c * (0.5 * ch * (kappa + 2 + ct) - sh * st)
-    fp[..., 1, 1] = c * (0.5 * sh * (kappa - 2 + ct) + ch * st)
-    c3 = 2.0 / (mu * math.sqrt(2.0 * math.pi))
-    f[..., 2, 2] = c3 * sh
-    fp[..., 2, 2] = 0.5 * c3 * ch
-    rs = 1.0 / np.sqrt(np.maximum(r, 1e-300))
-    g = np.zeros(x1.shape + (3, 3, 3))
-    g[..., 0] = rs[..., None, None] * (ct[..., None, None] * f / 2 - st[..., None, None] * fp)
-    g[..., 1] = rs[..., None, None] * (st[..., None, None] * f / 2 + ct[..., None, None] * fp)
-    return g
-
-
-def auxiliary_fields(
-    x1: np.ndarray, x2: np.ndarray, E: float, nu: float, plane: str = "strain"
-) -> tuple[np.ndarray, np.ndarray]:
-    """(du^a/dx (..., 3, 3, 3), sigma^a (..., 3, 3, 3)) of unit K_I, K_II, K_III.
-
-    Plane strain: sigma^a = lambda tr(eps^a) I + 2 mu eps^a with eps^a the
-    symmetric gradient (eps^a_33 = 0, so sigma^a_33 = nu (sigma^a_11 + sigma^a_22)).
-    Plane stress: kappa = (3 - nu)/(1 + nu) and the in-plane stress of the 2D
-    law, sigma^a_33 = 0. Either way sigma^a is the Williams stress field.
-    """
-    from workbench.fe.assembly import lame_parameters
-    from workbench.fracture.sif import kolosov_kappa
-
-    lam, mu = lame_parameters(E, nu)
-    kappa = kolosov_kappa(nu, plane)
-    g = williams_displacement_gradient(x1, x2, mu, kappa)
-    eps = 0.5 * (g + np.swapaxes(g, -1, -2))
-    if plane == "stress":
-        lam = 2.0 * lam * mu / (lam + 2.0 * mu)  # lambda* of plane stress
-    tr = eps[..., 0, 0] + eps[..., 1, 1] + eps[..., 2, 2]
-    sig = 2.0 * mu * eps + lam * tr[..., None, None] * np.eye(3)
-    if plane == "stress":
-        sig[..., 2, 2] = 0.0
-    return g, sig
-
-
-def m_integrand(
-    x1: np.ndarray,
-    x2: np.ndarray,
-    a: np.ndarray,
-    C: np.ndarray,
-    mu: float,
-    nu: float,
-    plane: str = "strain",
-) -> np.ndarray:
-    """Interaction-integral density P_1j q_,j (..., 3 modes) for unit K_I, K_II, K_III.
-
-    P_1j q_,j = u^a_{i,1} a_i + sigma^a_ij C_ij with a = sigma grad q and
-    C = sym(u_{.,1} (x) grad q) - eps q_,1 (actual fields, local frame). The
-    auxiliary stresses are Williams' (Anderson 2017, Table 2.1; sigma^a_33 =
-    nu (sigma^a_11 + sigma^a_22) in plane strain, 0 in plane stress) and
-    u^a_{i,1} = r^-1/2 (cos t f_i / 2 - sin t f_i') as in
-    ``williams_displacement_gradient``; the two agree (tests).
-    """
-    from workbench.fracture.sif import kolosov_kappa
-
-    kappa = kolosov_kappa(nu, plane)
-    r = np.maximum(np.hypot(x1, x2), 1e-300)
-    t = np.arctan2(x2, x1)
-    ch, sh, ct, st = np.cos(t / 2), np.sin(t / 2), np.cos(t), np.sin(t)
-    c3, s3 = np.cos(1.5 * t), np.sin(1.5 * t)
-    pref = 1.0 / np.sqrt(2.0 * math.pi * r)
-    rs = 1.0 / np.sqrt(r)
-    c = 1.0 / (2.0 * mu * math.sqrt(2.0 * math.pi))
-    nu33 = nu if plane == "strain" else 0.0
-    out = np.empty(x1.shape + (3,))
-    C11, C22, C33 = C[..., 0, 0], C[..., 1, 1], C[..., 2, 2]
-    C12, C13, C23 = C[..., 0, 1], C[..., 0, 2], C[..., 1, 2]
-    # mode I
-    s11 = pref * ch * (1 - sh * s3)
-    s22 = pref * ch * (1 + sh * s3)
-    s12 = pref * ch * sh * c3
-    f1, f2 = c * ch * (kappa - ct), c * sh * (kappa - ct)
-    g1 = c * (-0.5 * sh * (kappa - ct) + ch * st)
-    g2 = c * (0.5 * ch * (kappa - ct) + sh * st)
-    du1 = rs * (ct * f1 / 2 - st * g1)
-    du2 = rs * (ct * f2 / 2 - st * g2)
-    out[..., 0] = (
-        du1 * a[..., 0]
-        + du2 * a[..., 1]
-        + s11 * C11
-        + s22 * C22
-        + nu33 * (s11 + s22) * C33
-        + 2 * s12 * C12
-    )
-    # mode II
-    s11 = -pref * sh * (2 + ch * c3)
-    s22 = pref * sh * ch * c3
-    s12 = pref * ch * (1 - sh * s3)
-    f1, f2 = c * sh * (kappa + 2 + ct), -c * ch * (kappa - 2 + ct)
-    g1 = c * (0.5 * ch * (kappa + 2 + ct) - sh * st)
-    g2 = c * (0.5 * sh * (kappa - 2 + ct) + ch * st)
-    du1 = rs * (ct * f1 / 2 - st * g1)
-    du2 = rs * (ct * f2 / 2 - st * g2)
-    out[..., 1] = (
-        du1 * a[..., 0]
-        + du2 * a[..., 1]
-        + s11 * C11
-        + s22 * C22
-        + nu33 * (s11 + s22) * C33
-        + 2 * s12 * C12
-    )
-    # mode III: u_3 = (2/mu) sqrt(r/2pi) sin(t/2)
-    c3m = 2.0 / (mu * math.sqrt(2.0 * math.pi))
-    du3 = rs * (ct * c3m * sh / 2 - st * 0.5 * c3m * ch)
-    out[..., 2] = du3 * a[..., 2] + 2 * (-pref * sh) * C13 + 2 * (pref * ch) * C23
-    return out
 
 
 # ----------------------------------------------------------------- q-function
@@ -302,7 +165,6 @@ def interaction_integral(
     quadrature: int = 2,
     near_quadrature: int = 3,
     stations: np.ndarray | None = None,
-    compiled: bool | None = None,
     **ignored,
 ) -> SIFResult:
     """K_I, K_II, K_III at the stations of ``mesh.crack_fronts[front_index]`` by the M-integral.
@@ -321,8 +183,6 @@ def interaction_integral(
     quadrature:  Gauss rule of the elements (1, 2 or 3, ``_tet_rule``);
                  ``near_quadrature`` for elements with a node within h of the front.
     stations:    indices of the stations to evaluate (default: all).
-    compiled:    use the numba kernel (``interaction_kernel``; default: when numba is
-                 installed) or the numpy path (False); both give the same sum.
     ignored:     options of the displacement extrapolation (``window``, ``fit``, ...)
                  are accepted and ignored, so that callers can switch methods.
 
@@ -348,10 +208,9 @@ def interaction_integral(
     from scipy.spatial import cKDTree
 
     from workbench.fe.assembly import lame_parameters, tet_gradients
-    from workbench.fracture.interaction_kernel import HAVE_NUMBA, station_integral_global
+    from workbench.fracture.interaction_kernel import station_integral_global
     from workbench.fracture.sif import effective_modulus, kolosov_kappa
 
-    use_kernel = HAVE_NUMBA if compiled is None else bool(compiled)
     lam, mu = lame_parameters(E, nu)
     kappa = kolosov_kappa(nu, plane)
     nu33 = nu if plane == "strain" else 0.0
@@ -422,69 +281,24 @@ def interaction_integral(
         qpar = np.array(
             [r_in, r_out, -1.0 if left is None else left, -1.0 if right is None else right]
         )
-        if use_kernel:
-            pos = where[el]
-            M, n_used = station_integral_global(
-                P,
-                mesh.tets[el],
-                grad_u_all[pos],
-                V_all[pos],
-                np.ascontiguousarray(R),
-                np.ascontiguousarray(x_s),
-                h,
-                *rules[quadrature],
-                *rules[near_quadrature],
-                qpar,
-                lam,
-                mu,
-                nu,
-                kappa,
-                nu33,
-            )
-        else:
-            n_used = None
-            X = (P[mesh.tets[el]] - x_s) @ R.T  # (m, 4, 3) local node coordinates
-            near = np.hypot(X[..., 0], X[..., 1]).min(axis=1) <= 1.01 * h
-            # elements with every node outside the support of q: q and grad q vanish there
-            # (up to a chord of the cylinder r = r_out, where q is C1-flat at 0)
-            supp = np.hypot(X[..., 0], X[..., 1]).min(axis=1) < r_out
-            if right is not None:
-                supp &= X[..., 2].min(axis=1) < right
-            if left is not None:
-                supp &= X[..., 2].max(axis=1) > -left
-            keep = near | supp
-            el, X, near = el[keep], X[keep], near[keep]
-            V = V_all[where[el]]
-            grad_u = R @ grad_u_all[where[el]] @ R.T  # local frame
-            eps = 0.5 * (grad_u + np.swapaxes(grad_u, 1, 2))
-            tr = eps[:, 0, 0] + eps[:, 1, 1] + eps[:, 2, 2]
-            sig = 2 * mu * eps
-            for i in range(3):
-                sig[:, i, i] += lam * tr  # the actual 3D stress
-            du1 = grad_u[:, :, 0]  # u_{i,1}
-            M = np.zeros(3)
-            for order, sel in ((quadrature, ~near), (near_quadrature, near)):
-                if not sel.any():
-                    continue
-                bary, w = rules[order]
-                xg = np.einsum("ga,mak->mgk", bary, X[sel])  # (m, g, 3)
-                rg = np.hypot(xg[..., 0], xg[..., 1])
-                qr, dqr = q_radial(rg, r_in, r_out)
-                qs, dqs = q_along(xg[..., 2], left, right)
-                grad_q = np.stack(
-                    [
-                        qs * dqr * xg[..., 0] / np.maximum(rg, 1e-300),
-                        qs * dqr * xg[..., 1] / np.maximum(rg, 1e-300),
-                        qr * dqs,
-                    ],
-                    axis=-1,
-                )  # (m, g, 3), exact gradient of q
-                # P_1j q_,j = u^a_{i,1} (sigma_ij q_,j) + sigma^a_ij [sym(u_{.,1} x grad q) - eps q_,1]_ij
-                a_vec = np.einsum("mij,mgj->mgi", sig[sel], grad_q)
-                C = 0.5 * (du1[sel][:, None, :, None] * grad_q[:, :, None, :])
-                C = C + np.swapaxes(C, -1, -2) - eps[sel][:, None] * grad_q[..., 0, None, None]
-                dens = m_integrand(xg[..., 0], xg[..., 1], a_vec, C, mu, nu, plane)  # (m, g, 3)
-                M += np.einsum("g,m,mgn->n", w, V[sel], dens)
+        pos = where[el]
+        M, n_used = station_integral_global(
+            P,
+            mesh.tets[el],
+            grad_u_all[pos],
+            V_all[pos],
+            np.ascontiguousarray(R),
+            np.ascontiguousarray(x_s),
+            h,
+            *rules[quadrature],
+            *rules[near_quadrature],
+            qpar,
+            lam,
+            mu,
+            nu,
+            kappa,
+            nu33,
+        )
         # virtual advance area: the integral of q along the front polyline (a fine sampling)
         tt = np.linspace(0.0, 1.0, 41)
         seg_a = np.arange(ns - 1) if not closed else np.arange(ns)
@@ -501,7 +315,7 @@ def interaction_integral(
         Ms = M / A_q
         K[k] = (0.5 * E_star * Ms[0], 0.5 * E_star * Ms[1], mu * Ms[2])
         win[k] = (r_in, r_out)
-        nel[k] = len(el) if n_used is None else n_used
+        nel[k] = n_used
     seg = np.linalg.norm(np.diff(front_pts, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(seg)])
     return SIFResult(
@@ -525,7 +339,6 @@ def interaction_integral(
             "span": int(span),
             "closed_front": bool(closed),
             "quadrature": [int(quadrature), int(near_quadrature)],
-            "compiled": bool(use_kernel),
             "seconds": time.perf_counter() - t0,
         },
     )

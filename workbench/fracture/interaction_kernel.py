@@ -1,31 +1,21 @@
-"""Compiled (numba) station integral of the interaction integral.
+"""Compiled (numba) station integral of the interaction integral: the one implementation of
+its integrand.
 
-The same sum as the numpy path of ``interaction.interaction_integral``:
-M_n = sum_e V_e sum_g w_g P_1j(x_g) q_,j(x_g) for the unit auxiliary fields
-of modes n = I, II, III, with the Williams fields and the q-function of
-``interaction.m_integrand``, ``q_radial`` and ``q_along`` written out point by
-point. Used when numba is installed; the tests check both paths agree.
+M_n = sum_e V_e sum_g w_g P_1j(x_g) q_,j(x_g) for the unit auxiliary fields of modes
+n = I, II, III: the plane-strain (or plane-stress) Williams fields (Anderson 2017, Tables
+2.1-2.3) and the q-function of ``interaction.q_radial`` / ``q_along``, written out point by
+point. numba is a requirement of the package; a numpy form of the same sum lives only in
+the tests, as their oracle (``tests/interaction_oracle.py``).
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
-try:
-    import numba
-
-    HAVE_NUMBA = True
-except ImportError:  # pragma: no cover
-    HAVE_NUMBA = False
-
-if HAVE_NUMBA:
-    njit = numba.njit(cache=True, fastmath=False)
-else:  # pragma: no cover
-
-    def njit(f):
-        return f
+njit = numba.njit(cache=True, fastmath=False)
 
 
 @njit

@@ -68,9 +68,12 @@ MIN_R_OVER_H = 4.0
 # MIN_FIT_SPAN_ELEMENTS element sizes beyond its start (three fitted terms need three
 # elements of data). The near-tip expansion K + b r + ... holds over a fraction of the
 # shorter of crack and ligament; on the cage's 0.47 mm ligament K*(r) bends away from it
-# beyond about half of it (docs/theory/fracture.md, "The window on a short ligament":
-# measured against the interaction integral, fractions 0.4-1.0 of the ligament).
+# beyond about half of it (measured against the interaction integral for fractions 0.4-1.0:
+# docs/theory/crack_loading.md, "The extraction checked by the interaction integral").
 LIGAMENT_FRACTION = 0.5
+# face elements at the window's far end at most this multiple of the front size: a
+# constant-size zone (a short window there is the ligament's bound, not a graded mesh)
+GRADED_FAR_END = 1.5
 MIN_FIT_SPAN_ELEMENTS = 3.0
 
 log = logging.getLogger(__name__)
@@ -724,7 +727,15 @@ def stress_intensity(
     g = float(np.nanmedian(grading)) if np.isfinite(grading).any() else math.nan
     rh = float(np.nanmedian(r_over_h)) if np.isfinite(r_over_h).any() else math.nan
     meta_extra = {"mesh_grading": g, "r_over_h_at_window_end": rh}
-    if rh < MIN_R_OVER_H:
+    if rh < MIN_R_OVER_H and g <= GRADED_FAR_END:
+        msg = (
+            f"front {front_index}: the fit window spans only {rh:.1f} elements (face elements of"
+            f" the front size; verified for >= {MIN_R_OVER_H}): the ligament ahead bounds it"
+            " (ligament_fraction); a finer front gives the fit more data"
+        )
+        meta_extra["warning"] = msg
+        log.warning(msg)
+    elif rh < MIN_R_OVER_H:
         msg = (
             f"front {front_index}: only {rh:.1f} elements across the fit window at its far end"
             f" (face elements {g:.1f} x the front size; verified for >= {MIN_R_OVER_H}): the mesh"

@@ -83,7 +83,15 @@ def _newman_raju_checks(r, tol: float, surface_quantity: str, surface_source: st
 
 
 def _sif_opts(opts: dict) -> dict:
-    keys = ("jump_factor", "window", "exclude_first", "fit", "plane", "samples")
+    keys = (
+        "jump_factor",
+        "window",
+        "exclude_first",
+        "fit",
+        "plane",
+        "samples",
+        "ligament_fraction",
+    )
     return {k: v for k, v in opts.items() if k in keys}
 
 

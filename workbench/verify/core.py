@@ -210,6 +210,12 @@ def _cases_fracture_cage():
     return m
 
 
+def _cases_fracture_methods():
+    from workbench.verify import cases_fracture_methods as m
+
+    return m
+
+
 def _cases_life():
     from workbench.verify import cases_life as m
 
@@ -264,6 +270,7 @@ CASE_IMPORTS = (
     _cases_fracture,
     _cases_growth,
     _cases_fracture_cage,
+    _cases_fracture_methods,
     _cases_life,
     _cases_reduction,
     _cases_dynamics,
