@@ -565,6 +565,50 @@ def grow(
     return res
 
 
+# ----------------------------------------------------------------- the FE geometry factor
+def geometry_factor_of_path(path, sigma_ref: float, extrapolate: str = "linear"):
+    """Y(a) = K_I,max(a) / (sigma_ref sqrt(pi a)) along a grown path: the FE geometry factor of
+    the growth stage (a ``geometry.TabulatedY`` over the path's crack sizes).
+
+    ``path``: a ``GrowthResult``, its ``as_dict()``, or the ``path.npz`` / ``path.json`` that
+    ``grow`` writes; K_I,max is the front maximum of K_I at the maximum of the block's largest
+    class, at each step (Pa sqrt m), ``sigma_ref`` (Pa) the nominal stress of the load the path
+    was grown under. A life that starts from an FE K at a0 (``life.K_block_life``) uses only the
+    shape Y(a) sqrt(a) / (Y(a0) sqrt(a0)), in which sigma_ref cancels. Beyond the path Y is
+    extrapolated (``extrapolate``: linear, hold or error; ``TabulatedY``).
+    """
+    from workbench.fracture.geometry import TabulatedY
+
+    d = _path_dict(path)
+    a = np.asarray(d["a_mm"], dtype=float) * 1e-3
+    K = np.asarray(d["K_I_max"], dtype=float) * _MPA_SQRT_M
+    if a.size < 2:
+        raise ConfigError("growth path", f"{a.size} step(s)", "at least two fronts for a Y(a)")
+    if not np.all(np.diff(a) > 0):
+        raise ConfigError("growth path a_mm", a.tolist(), "crack sizes must increase step by step")
+    if not np.all(K > 0):
+        raise ConfigError("growth path K_I_max", K.tolist(), "a tensile K_I at every step")
+    return TabulatedY.from_fe(a, K, sigma_ref, extrapolate=extrapolate)
+
+
+def _path_dict(path) -> dict:
+    if isinstance(path, GrowthResult):
+        return path.as_dict()
+    if isinstance(path, dict):
+        return path
+    p = Path(path)
+    try:
+        if p.suffix == ".json":
+            return json.loads(p.read_text())
+        with np.load(p, allow_pickle=False) as z:
+            d = json.loads(bytes(z["header_json"]).decode())
+    except (OSError, KeyError, ValueError) as err:
+        raise ConfigError("growth path", str(p), f"a grow path.npz / path.json ({err})") from err
+    if d.get("format") != "workbench.GrowthResult":
+        raise ConfigError("growth path", str(p), "a grow path.npz (format workbench.GrowthResult)")
+    return d
+
+
 # ----------------------------------------------------------------- references
 def paris_cycles_numeric(
     F: Callable[[float], float],

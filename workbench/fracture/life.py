@@ -375,6 +375,7 @@ def life_for_config(
     y_table: TabulatedY | None = None,
     crack_index: int = 0,
     k_loading=None,
+    fe_geometry: GeometryFactor | None = None,
 ) -> ConfigLife:
     """Life of crack ``crack_index`` of a WorkbenchConfig under its ``fracture`` options and its
     ``CrackLoading``: the one way from a case to a life.
@@ -395,6 +396,11 @@ def life_for_config(
     ``fracture.load_ratio``; ``"zero_to_max"``); the stress-based paths above are for the static chain and a
     loading without a K history. The paper's form (f = 1.1215 on σ_ref) is always beside it,
     labelled ``K_source = "paper_form"``.
+
+    ``fe_geometry``: the FE geometry factor Y(a) of the growth stage
+    (``growth.geometry_factor_of_path`` of ``workbench grow cage``'s path): with ``k_loading``
+    the K-based life carries the FE K from a0 to a by its shape instead of the configured
+    factor's (the paper's constant f = 1.1215 then stays only in the ``paper_form`` column).
     """
     opts = cfg.fracture
     opts.validate("fracture", table_given=y_table is not None)
@@ -435,7 +441,11 @@ def life_for_config(
             spectrum = k_loading.per_revolution_spectrum(opts.load_ratio)
         else:
             spectrum = k_loading.spectrum
+        if fe_geometry is not None:
+            kw = {**kw, "geometry": as_geometry(fe_geometry)}
         life = K_block_life(spectrum, a0, k_loading.K_max_stat_pa, mode_mix=mix, **kw)
+        if fe_geometry is not None:
+            life.notes.append("Y(a): the FE geometry factor of the growth stage (fe_geometry)")
         path = K_BLOCK_LOADING
     elif loading.cycles is not None:
         life, path = block_loading_life(loading.cycles, a0, **kw), BLOCK_LOADING
