@@ -38,3 +38,27 @@ def test_slot_extraction_is_the_former_one():
     old = sif_operator(mesh, 0, E=fe.E, nu=fe.nu, exclude_first=True, ligament_fraction=None)
     assert (new.matrix != old.matrix).nnz == 0
     np.testing.assert_array_equal(new.valid, old.valid)
+
+
+def test_nominal_stress_two_ways_agree_and_the_paper_factor_fails():
+    """Strip in tension + bending: the uncracked section's surface stress equals K / (Y sqrt(pi
+    a)) with the section's Y (measured -0.5 %); with the paper's constant 1.1215 it does not."""
+    from workbench.verify.cases_fracture_methods import nominal_checks
+
+    assert_case("fracture.nominal_stress_two_ways")
+    paper = nominal_checks(Y_override=1.1215)
+    assert paper[0].passed and not paper[1].passed
+
+
+def test_section_linearisation_is_exact_for_a_linear_stress():
+    from workbench.errors import ConfigError
+    from workbench.post.k_loading import linearised_section, strip_geometry_factor
+
+    x = np.linspace(0, 2e-3, 9)
+    sm, sb = linearised_section(x, 30e6 + 20e6 * (1 - 2 * x / 2e-3), 2e-3)
+    assert sm == pytest.approx(30e6) and sb == pytest.approx(20e6)
+    # Y of pure tension / pure bending: Tada's F_t, F_b; -> 1.12 for a shallow crack
+    assert strip_geometry_factor(1.0, 0.0, 1e-6, 1.0) == pytest.approx(1.1215, rel=1e-3)
+    assert strip_geometry_factor(0.0, 1.0, 1e-6, 1.0) == pytest.approx(1.122, rel=1e-3)
+    with pytest.raises(ConfigError, match="section"):
+        linearised_section(x, np.full_like(x, np.nan), 2e-3)

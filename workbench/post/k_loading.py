@@ -337,3 +337,83 @@ def crack_loading_summary(
         lefm_valid=lefm_valid(K_max, yield_strength_pa, a0_m, ligament_m) if has_ys else None,
         extra=extra,
     )
+
+
+# ----------------------------------------------------------------- the nominal stress at the crack site
+def section_stress(
+    mesh,
+    element_stress: np.ndarray,
+    start,
+    direction,
+    normal,
+    length: float,
+    n: int = 41,
+) -> tuple[np.ndarray, np.ndarray]:
+    """(x (n,), sigma_nn (n,)): the stress normal to the would-be crack plane, n . sigma . n, of an
+    element stress field (m, 6 Voigt, Pa; P1: constant per element) at n points start + x
+    direction, x in [0, length] (m): the through-section stress at the crack site of a body
+    without the crack. Points outside the body give NaN."""
+    from scipy.spatial import cKDTree
+
+    from workbench.fe.stress import voigt_to_tensor
+
+    if not (math.isfinite(length) and length > 0):
+        raise ConfigError("length", length, "the section length must be > 0 (m)")
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    nrm = np.asarray(normal, float) / np.linalg.norm(normal)
+    # the section's ends sit on the surfaces: sample a hair inside them
+    x = np.linspace(0.0, length, n)
+    x = np.clip(x, 1e-6 * length, (1 - 1e-6) * length)
+    pts = np.asarray(start, float)[None, :] + x[:, None] * d[None, :]
+    P, T = mesh.points, mesh.tets
+    cent = P[T].mean(axis=1)
+    _, cand = cKDTree(cent).query(pts, k=min(48, len(T)))
+    out = np.full(n, np.nan)
+    S = voigt_to_tensor(np.asarray(element_stress, float))
+    for i, (p, cs) in enumerate(zip(pts, np.atleast_2d(cand), strict=True)):
+        X = P[T[cs]]  # (k, 4, 3)
+        A = np.transpose(X[:, 1:] - X[:, :1], (0, 2, 1))  # (k, 3, 3)
+        ok = np.abs(np.linalg.det(A)) > 0
+        lam = np.full((len(cs), 3), -1.0)
+        lam[ok] = np.linalg.solve(A[ok], (p - X[ok, 0])[..., None])[..., 0]
+        inside = ok & (lam.min(axis=1) >= -1e-9) & (lam.sum(axis=1) <= 1 + 1e-9)
+        if inside.any():
+            e = cs[np.flatnonzero(inside)[0]]
+            out[i] = nrm @ S[e] @ nrm
+    return np.linspace(0.0, length, n), out
+
+
+def linearised_section(x: np.ndarray, sigma: np.ndarray, W: float) -> tuple[float, float]:
+    """(sigma_m, sigma_b): the membrane and bending parts of a through-section stress,
+    sigma(x) = sigma_m + sigma_b (1 - 2 x / W), x from the cracked surface (least squares on
+    the finite samples; the stress linearisation of BS 7910:2019 annex M / API 579-1 5.B)."""
+    x = np.asarray(x, float)
+    s = np.asarray(sigma, float)
+    ok = np.isfinite(s)
+    if ok.sum() < 3:
+        raise ConfigError("section", f"{int(ok.sum())} samples in the body", "at least 3")
+    A = np.stack([np.ones(ok.sum()), 1.0 - 2.0 * x[ok] / W], axis=1)
+    (sm, sb), *_ = np.linalg.lstsq(A, s[ok], rcond=None)
+    return float(sm), float(sb)
+
+
+def strip_geometry_factor(sigma_m: float, sigma_b: float, a: float, W: float) -> float:
+    """Y of K = Y sigma_s sqrt(pi a) referred to the surface stress sigma_s = sigma_m + sigma_b of
+    a linearised section: (sigma_m F_t(a/W) + sigma_b F_b(a/W)) / sigma_s, F_t and F_b Tada's
+    edge-crack strip factors in tension and bending (``fracture.geometry``)."""
+    from workbench.fracture.geometry import edge_crack_strip_bending, edge_crack_strip_tension
+
+    s_s = sigma_m + sigma_b
+    if not (math.isfinite(s_s) and s_s != 0):
+        raise ConfigError("sigma_m + sigma_b", s_s, "a nonzero surface stress")
+    alpha = a / W
+    return (
+        sigma_m * edge_crack_strip_tension(alpha) + sigma_b * edge_crack_strip_bending(alpha)
+    ) / s_s
+
+
+def nominal_stress_from_K(K: float, sigma_m: float, sigma_b: float, a: float, W: float) -> float:
+    """The surface nominal stress a crack's K implies, K / (Y sqrt(pi a)), with the Y of the
+    uncracked section's stress distribution (``strip_geometry_factor``); to be compared with
+    the uncracked section's own surface stress sigma_m + sigma_b."""
+    return K / (strip_geometry_factor(sigma_m, sigma_b, a, W) * math.sqrt(math.pi * a))
