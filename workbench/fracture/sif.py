@@ -34,8 +34,12 @@ triangles) at points x_s - r e1 on the line through the station along -e1,
 i.e. in the plane normal to the front, and the jump is taken between the two
 interpolated values. With linear tetrahedra the r^(1/2) field is represented
 poorly in the first element behind the front (the displacement is linear
-there, so K*(r) -> 0 as r -> 0); the window therefore starts at one element
-length by default (``exclude_first``) or at a given distance.
+there, so K*(r) -> 0 as r -> 0). On a sharp front the default window starts at one element
+(r = h) and the fit's c h/r term models that deficit; it ends at n elements or at half the
+ligament ahead of the station, whichever is nearer (``ligament_fraction``,
+``front_ligament``): measured against the interaction integral on the cage's 0.47 mm
+ligament (docs/theory/crack_loading.md). On a slot it starts at two elements
+(``exclude_first``) and has no ligament bound (the window of before).
 
 Slots (``CrackFront.sharp == False``): the faces are the flanks of a notch of
 finite width and the "front" is the notch-root line. The same formula applied
@@ -663,7 +667,7 @@ def stress_intensity(
                    of the fit (its linear displacement cannot follow r^(1/2)). None
                    (default): False for a sharp front, whose c h/r term models that
                    element's deficit (measured against the interaction integral on the
-                   cage, docs/theory/fracture.md); True for a slot (no singularity to model).
+                   cage, docs/theory/crack_loading.md); True for a slot (no singularity).
     ligament_fraction: sharp front and integer window: the window ends at most at this
                    fraction of the ligament ahead of the station (``front_ligament``), and
                    at least ``MIN_FIT_SPAN_ELEMENTS`` elements beyond its start; None: no
@@ -730,8 +734,9 @@ def stress_intensity(
     if rh < MIN_R_OVER_H and g <= GRADED_FAR_END:
         msg = (
             f"front {front_index}: the fit window spans only {rh:.1f} elements (face elements of"
-            f" the front size; verified for >= {MIN_R_OVER_H}): the ligament ahead bounds it"
-            " (ligament_fraction); a finer front gives the fit more data"
+            f" the front size; verified for >= {MIN_R_OVER_H}): a short window (its element"
+            " count or the ligament ahead, ligament_fraction); a finer front gives the fit"
+            " more data"
         )
         meta_extra["warning"] = msg
         log.warning(msg)
