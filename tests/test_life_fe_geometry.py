@@ -95,3 +95,27 @@ def test_life_for_config_takes_the_fe_geometry(grown, tmp_path):
         geometry_factor_of_path({"a_mm": [1.0], "K_I_max": [1.0]}, 1e6)
     with pytest.raises(ConfigError, match="growth path"):
         geometry_factor_of_path(tmp_path / "missing.npz", 1e6)
+
+
+def test_life_for_config_carries_K_by_the_fe_geometry():
+    """The wiring: with ``fe_geometry`` the K life of a case is ``K_block_life`` with that Y(a)
+    (another life than with the configured constant), the paper-form column is unchanged."""
+    from test_life_for_config import loading as stress_loading
+    from test_post_k_loading import _history
+
+    from workbench.config import n1013
+    from workbench.fracture.geometry import TabulatedY
+    from workbench.fracture.life import life_for_config
+    from workbench.post.k_loading import k_crack_loading
+
+    cfg = n1013()
+    steps, angle = _history([8.0, 8.0, 8.0, 8.0], [0.0, 0.0, 0.0, 0.0])
+    kl = k_crack_loading(steps, angle, settle_s=0.0)
+    loading = stress_loading(100e6)
+    Y = TabulatedY((1.88e-3, 2.0e-3, 2.2e-3), (1.2, 1.8, 3.0))  # rising as a deep edge crack's
+    base = life_for_config(cfg, loading, k_loading=kl)
+    fe = life_for_config(cfg, loading, k_loading=kl, fe_geometry=Y)
+    assert fe.life.K_source == "fe" and fe.life.K_max == pytest.approx(kl.K_max_stat_pa)
+    assert "growth stage" in " ".join(fe.life.notes)
+    assert fe.life.cycles_paris < 0.9 * base.life.cycles_paris  # Y grows: a shorter life
+    assert fe.paper_form.cycles == pytest.approx(base.paper_form.cycles)
