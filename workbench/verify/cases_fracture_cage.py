@@ -13,7 +13,8 @@ the fit window is 10 elements, so it ends inside the zone (the rule: window
 n <= R / h). Measured on 2026-12-13 (docs/theory/fracture.md, "The cage"):
 
 * with the zone (44k nodes): K_closure = 0.986 MPa sqrt m (da = 0.15 mm; 1.004 at
-  da = 0.3 mm), sqrt(E' G_extrapolation) = 1.010 (+2.4 %); front-mean K_I = 0.978 /
+  da = 0.3 mm), sqrt(E' G_extrapolation) = 1.010 (+2.4 %; 0.977, -1.0 %, with the window of
+  issue 19: from one element, at most half the 0.47 mm ligament); front-mean K_I = 0.978 /
   1.000 / 0.998 MPa sqrt m for windows 5 / 10 / 20 (K(5)/K(20) - 1 = -2.0 %);
 * without it (``front_zone_radius_mm = 0``, the former mesher; 13.9k nodes):
   K_closure = 0.909, sqrt(E' G_extrapolation) = 0.713 (-21.6 %), K_I = 0.632 /
@@ -32,7 +33,8 @@ from functools import lru_cache
 from workbench.mesh import names
 from workbench.verify.core import Check, case
 
-CAGE_CLOSURE_TOL = 0.05  # measured +2.4 % (window 10, da = 0.15 mm); -21.6 % without the zone
+CAGE_CLOSURE_TOL = 0.05  # measured -1.0 % (window 10, da = 0.15 mm; +2.4 % with the window of
+# before issue 19's ligament bound); -30.6 % without the zone (-21.6 % before)
 CAGE_WINDOW_TOL = 0.04  # measured K(5)/K(20) - 1 = -2.0 %; -15.8 % without the zone
 CAGE_DA_MM = 0.15  # 5 front elements
 CAGE_WINDOW = 10  # elements; ends at 0.3 mm = R, inside the zone (ligament ahead 0.47 mm)
@@ -71,7 +73,7 @@ def cage_extrapolation_vs_closure(front_zone_radius_mm: float = 0.3, **opts) -> 
     sif_opts = {
         k: v
         for k, v in opts.items()
-        if k in ("jump_factor", "exclude_first", "fit", "plane", "samples")
+        if k in ("jump_factor", "exclude_first", "fit", "plane", "samples", "ligament_fraction")
     }
     mesh, fe, loads, fixed = _cage_problem(float(front_zone_radius_mm))
     c = cage_closure_check(
@@ -85,9 +87,11 @@ def cage_extrapolation_vs_closure(front_zone_radius_mm: float = 0.3, **opts) -> 
     )
     k_ext = math.sqrt(c.G_extrapolation * c.E_prime)
     u = fe.solve_static(loads=loads, fixed=fixed)
+    # the window check tests the mesh (K a limit independent of the window): the raw windows
+    # [2h, 5h] and [2h, 20h], not bounded by the ligament (the bound would make them nearly one)
+    raw = {"exclude_first": True, "ligament_fraction": None, **sif_opts}
     k5, k20 = (
-        stress_intensity(mesh, u, 0, E=fe.E, nu=fe.nu, window=w, **sif_opts).mean()[0]
-        for w in (5, 20)
+        stress_intensity(mesh, u, 0, E=fe.E, nu=fe.nu, window=w, **raw).mean()[0] for w in (5, 20)
     )
     return [
         Check(
