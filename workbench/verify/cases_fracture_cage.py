@@ -67,7 +67,7 @@ def cage_extrapolation_vs_closure(front_zone_radius_mm: float = 0.3, **opts) -> 
     sif_opts = {
         k: v
         for k, v in opts.items()
-        if k in ("jump_factor", "exclude_first", "fit", "plane", "samples")
+        if k in ("jump_factor", "exclude_first", "fit", "plane", "samples", "ligament_fraction")
     }
     mesh, fe, loads, fixed = _cage_problem(float(front_zone_radius_mm))
     c = cage_closure_check(
@@ -81,9 +81,11 @@ def cage_extrapolation_vs_closure(front_zone_radius_mm: float = 0.3, **opts) -> 
     )
     k_ext = math.sqrt(c.G_extrapolation * c.E_prime)
     u = fe.solve_static(loads=loads, fixed=fixed)
+    # the window check tests the mesh (K a limit independent of the window): the raw windows
+    # [2h, 5h] and [2h, 20h], not bounded by the ligament (the bound would make them nearly one)
+    raw = {"exclude_first": True, "ligament_fraction": None, **sif_opts}
     k5, k20 = (
-        stress_intensity(mesh, u, 0, E=fe.E, nu=fe.nu, window=w, **sif_opts).mean()[0]
-        for w in (5, 20)
+        stress_intensity(mesh, u, 0, E=fe.E, nu=fe.nu, window=w, **raw).mean()[0] for w in (5, 20)
     )
     return [
         Check(
