@@ -47,9 +47,7 @@ def _rhs(model, y, wb=None):
     from workbench.dynamics.compiled import rhs_kernel
 
     comp = model.compiled
-    args = list(comp._args)
-    if wb is not None:
-        args[8] = wb  # the bound array ``wb`` (after wm)
+    args = comp.args if wb is None else comp.args._replace(wb=wb)
     dy = np.empty(y.size)
     fw = np.zeros_like(comp._fw)
     rhs_kernel(model.inner_omega(0.0), y, *args, dy, fw)
@@ -98,7 +96,7 @@ def test_the_wall_skip_changes_no_bit_of_the_right_hand_side(q_scale):
     for _, un, b in walls:
         assert np.all(np.abs(un) <= b * (1 + 1e-12))
     dy, fw = _rhs(model, y)
-    wb_never = np.full_like(model.compiled._args[8], np.inf)  # no wall is ever skipped
+    wb_never = np.full_like(model.compiled.args.wb, np.inf)  # no wall is ever skipped
     dy_ref, fw_ref = _rhs(model, y, wb=wb_never)
     assert np.array_equal(dy, dy_ref) and np.array_equal(fw, fw_ref)
 
@@ -113,12 +111,12 @@ def test_a_wrong_bound_would_be_seen():
     rigid = walls[0][0]
     j = int(np.argmin(np.where(rigid < 0, -rigid, np.inf)))  # the open wall nearest contact
     assert rigid[j] < 0
-    phin = np.einsum("ck,c->k", model.cage.wall_modes["plus"][j], model.compiled._args[3][0, j])
+    phin = np.einsum("ck,c->k", model.cage.wall_modes["plus"][j], model.compiled.args.wn[0, j])
     # modal coordinates that close that wall by 2 um more than its rigid gap
     y[lay.pos("modal")] = phin / (phin @ phin) * (-rigid[j] + 2e-6)
     _, fw_ok = _rhs(model, y)
-    _, fw_ref = _rhs(model, y, wb=np.full_like(model.compiled._args[8], np.inf))
-    _, fw_bad = _rhs(model, y, wb=np.zeros_like(model.compiled._args[8]))
+    _, fw_ref = _rhs(model, y, wb=np.full_like(model.compiled.args.wb, np.inf))
+    _, fw_bad = _rhs(model, y, wb=np.zeros_like(model.compiled.args.wb))
     assert np.array_equal(fw_ok, fw_ref)
     assert np.abs(fw_ok[j]).max() > 0 and not np.array_equal(fw_bad, fw_ref)
 

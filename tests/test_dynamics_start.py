@@ -175,7 +175,6 @@ def test_running_max_catches_an_impact_between_output_times(method):
         rtol=1e-6,
         t_eval=t_out,
         on_step=on_step,
-        jac="fd",
         max_step=5e-5,
     )
     true_peak = model.v0 / math.sqrt(model.k)

@@ -18,6 +18,7 @@ bookkeeping unnecessary.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -640,6 +641,19 @@ def jac_kernel(
         yy[c] = y[c]
 
 
+#: the arguments of ``rhs_kernel`` / ``jac_kernel`` after the state, as one named record
+KernelArgs = namedtuple(
+    "KernelArgs",
+    "P K4 c4 wn wt wo wp wm wb kq dq a Pm G cv ga gm Z n frozen".split(),
+)
+
+
+def kernel_args(d: dict, Z: int, n: int, frozen: bool) -> KernelArgs:
+    """``KernelArgs`` from ``pack_parameters``'s arrays and the model's sizes."""
+    names = KernelArgs._fields[:-3]
+    return KernelArgs(*(d[k] for k in names), int(Z), int(n), bool(frozen))
+
+
 def kernels():
     """(rhs_kernel, jac_kernel); compiled on first use, then loaded from numba's cache."""
     if not HAVE_NUMBA:  # pragma: no cover
@@ -657,28 +671,7 @@ class CompiledModel:
     def refresh(self):
         m = self.model
         d = pack_parameters(m)
-        self._args = (
-            d["P"],
-            d["K4"],
-            d["c4"],
-            d["wn"],
-            d["wt"],
-            d["wo"],
-            d["wp"],
-            d["wm"],
-            d["wb"],
-            d["kq"],
-            d["dq"],
-            d["a"],
-            d["Pm"],
-            d["G"],
-            d["cv"],
-            d["ga"],
-            d["gm"],
-            m.n_rollers,
-            m.cage.n_modes,
-            bool(m.freeze_modes),
-        )
+        self.args = kernel_args(d, m.n_rollers, m.cage.n_modes, m.freeze_modes)
         self.packed_interface = pack_interface(
             d, m.n_rollers, m.cage.n_modes, m.freeze_modes, m.inner_speed, m.speed_ramp_s
         )
@@ -697,7 +690,7 @@ class CompiledModel:
         walls (plus, then minus) and the bore patches, cage frame (see ``interface_forces``)."""
         out = np.empty(y.size) if out is None else out
         fw = self._fw if interface_out is None else interface_out
-        self._rhs(self.model.inner_omega(t), self._writable(y), *self._args, out, fw)
+        self._rhs(self.model.inner_omega(t), self._writable(y), *self.args, out, fw)
         return out
 
     def interface_array(self, t, y, out=None) -> np.ndarray:
@@ -719,5 +712,5 @@ class CompiledModel:
         y = self._writable(y)
         f0 = self.rhs(t, y) if f0 is None else self._writable(f0)
         J = np.empty((y.size, y.size)) if out is None else out
-        self._jac(self.model.inner_omega(t), y, f0, self._scale, *self._args, J)
+        self._jac(self.model.inner_omega(t), y, f0, self._scale, *self.args, J)
         return J
