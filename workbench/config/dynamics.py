@@ -191,7 +191,7 @@ class DynamicsOptions:
     warmup_s: float = 0.0
 
     # ---- integrator -------------------------------------------------------------------
-    method: Literal["bdf", "cvode"] = "cvode"
+    method: Literal["bdf", "cvode", "bdf_compiled"] = "cvode"
     # Tolerances per state group (rtol and atol; set by the model engineer from measured runs,
     # see docs/theory/dynamics.md "Tolerances"): 1e-8 m is ~0.3 % of the 3 um deflection of the
     # most loaded roller; velocities are that over a 100 us contact time scale. Tighter values

@@ -147,7 +147,8 @@ def iteration_inverse(J, c, half, W, A, M):
 
 @njit
 def newton_solve(W, A, c, half, r, out):
-    """out <- (I - c J)^-1 r with the matrices of ``iteration_inverse``: for half = m,
+    """out <- (I - c J)^-1 r with the matrices of ``iteration_inverse`` (formed at this c,
+    ``c_LU``, also when the step has changed since: the stale matrix as a whole): for half = m,
     (I - c J) [dx, dv] = [r1, r2] gives S dv = r2 + c A r1 and dx = r1 + c dv (exact)."""
     if half == 0:
         out[:] = np.dot(W, r)
@@ -314,7 +315,7 @@ def bdf_advance(
                         break
                     for k in range(n):
                         res[k] = c * f[k] - psi[k] - d[k]
-                    newton_solve(W, A, c, half, res, dy)
+                    newton_solve(W, A, fs[F_C_LU], half, res, dy)
                     if corr != 1.0:
                         for k in range(n):
                             dy[k] *= corr
