@@ -138,7 +138,9 @@ def test_bearing_trajectory_agrees_with_cvode(flexible):
 def test_bearing_failure_names_time_step_and_contact():
     model = _model(False)
     y0, _ = model.quasi_static_state()
-    with pytest.raises(SolverError, match=r"t = .*more than 5 steps.*most penetrated contact: roller \d+"):
+    with pytest.raises(
+        SolverError, match=r"t = .*more than 5 steps.*most penetrated contact: roller \d+"
+    ):
         integrate(model, y0, (0, 1e-3), method="bdf_compiled", max_steps=5)
 
 

@@ -8,15 +8,23 @@ default multi-threaded OpenBLAS on a loaded 2-core machine scipy's 164 x 164
 ``lu_factor`` alone took 0.23 s per call (30x slower), which would flatter the
 ratio; ``integrate`` limits BLAS to one thread itself.
 
-Workbench: SUNDIALS CVODE (scikit-sundae, BDF orders 1-5, Newton, dense LU)
-with the numba-compiled right-hand side and Jacobian (``workbench.dynamics.
-compiled``; without numba: the structured per-roller Jacobian and the numpy
-right-hand side), for the rigid cage and for the flexible
-cage (a real ReducedCage from ``--reduced FILE.npz``, else the synthetic
-thin-ring cage with 20 modes).
+Workbench, both with the numba-compiled right-hand side and Jacobian
+(``workbench.dynamics.compiled``), for the rigid cage and for the flexible cage (a real
+ReducedCage from ``--reduced FILE.npz``, else the synthetic thin-ring cage with 20 modes):
+
+* ``cvode``: SUNDIALS CVODE (scikit-sundae, BDF orders 1-5, Newton, dense LU), stepped
+  one internal step at a time from Python;
+* ``bdf_compiled``: scipy's BDF algorithm in numba (``workbench.dynamics.integrators.
+  bdf_kernel``), the step loop and the kernels compiled, back in Python per batch.
+
+Every workbench figure is the median of ``--repeat`` runs (default 3), the two methods
+alternating; the kernels are compiled (or loaded from numba's cache) before any clock.
+``--quick-case`` also times ``simulate`` of the quick study's case (1.5 mm mesh, 12 modes,
+40 ms rigid warm-up + 75 ms flexible, the README's main job's deepest crack) with each
+method, reduced cage from the cache (built on the first call).
 
     .venv/bin/python studies/benchmarks/bench_dynamics.py [--baseline-ms 10] [--ms 100]
-        [--flexible-ms 100] [--reduced FILE] [--modes 20]
+        [--flexible-ms 100] [--reduced FILE] [--modes 20] [--repeat 3] [--quick-case]
     .venv/bin/python studies/benchmarks/bench_dynamics.py --root-stress 30 50000hz
         [--size 1.5] [--root-ms 5]      (per-step root-stress cost, mode bases)
     .venv/bin/python studies/benchmarks/bench_dynamics.py --root-stress 30@25 default@250 \
@@ -30,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -55,11 +64,60 @@ def run_baseline(model, y0, T, rtol, atol):
     return wall, sol.t.size - 1, sol.nfev, sol.y[:, -1]
 
 
-def run_workbench(model, y0, T, rtol, atol):
+METHODS = ("cvode", "bdf_compiled")
+
+
+def run_workbench(model, y0, T, rtol, atol, method="cvode"):
     from workbench.dynamics.integrate import integrate
 
-    res = integrate(model, y0, (0.0, T), method="cvode", jac="auto", rtol=rtol, atol=atol)
-    return res.wall_s, res.t.size - 1, res.nfev, res.y[-1]
+    res = integrate(model, y0, (0.0, T), method=method, rtol=rtol, atol=atol)
+    return res.wall_s, res.nsteps, res.nfev, res.y[-1]
+
+
+def run_both(model, y0, T, rtol, atol, repeat):
+    """{method: (median wall, steps, f-evals, final state)}, the methods alternating."""
+    walls = {m: [] for m in METHODS}
+    last = {}
+    for _ in range(repeat):
+        for m in METHODS:
+            w, n, f, y = run_workbench(model, y0, T, rtol, atol, m)
+            walls[m].append(w)
+            last[m] = (n, f, y)
+    return {m: (float(np.median(walls[m])), *last[m]) for m in METHODS}
+
+
+def run_quick_case(repeat: int) -> None:
+    """``simulate`` of the quick study's deepest-crack case with each method (wall, steps)."""
+    import dataclasses
+
+    from workbench.dynamics.simulate import simulate
+    from workbench.reduction.cache import reduced_cage_for_config
+    from workbench.study.study import load_study
+
+    study = load_study(Path(__file__).resolve().parents[1] / "crack_depth.toml", quick=True)
+    cfg = study.cases[-1].config  # 1.88 mm
+    t0 = time.perf_counter()
+    red = reduced_cage_for_config(cfg)
+    print(f"quick case: reduced cage {red.n_modes} modes in {time.perf_counter() - t0:.1f} s")
+    out = {m: [] for m in METHODS}
+    for _ in range(repeat):
+        for m in METHODS:
+            c = dataclasses.replace(cfg, dynamics=dataclasses.replace(cfg.dynamics, method=m))
+            t0 = time.perf_counter()
+            res = simulate(c, reduced=red, progress=False)
+            a = res.dataset.attrs
+            out[m].append((time.perf_counter() - t0, float(a["wall_s"]), int(a["steps"])))
+    for m in METHODS:
+        tot, wall, steps = (float(np.median([r[i] for r in out[m]])) for i in range(3))
+        print(
+            f"quick case {m:>12}: simulate {tot:6.1f} s, flexible integration {wall:6.1f} s"
+            f" ({steps:.0f} steps)"
+        )
+    tc, tb = (float(np.median([r[0] for r in out[m]])) for m in METHODS)
+    wc, wb = (float(np.median([r[1] for r in out[m]])) for m in METHODS)
+    print(
+        f"SUMMARY quick_case simulate cvode/bdf_compiled x{tc / tb:.2f}, integration x{wc / wb:.2f}"
+    )
 
 
 def run_root_stress(size_mm: float, T: float, bases: list[str]) -> None:
@@ -166,6 +224,10 @@ def main(argv=None) -> None:
         "--reduced", default=None, help="ReducedCage NPZ (default: synthetic ring, --modes)"
     )
     ap.add_argument("--modes", type=int, default=20)
+    ap.add_argument("--repeat", type=int, default=3, help="runs per workbench figure (median)")
+    ap.add_argument(
+        "--quick-case", action="store_true", help="also time the quick study case's simulate"
+    )
     args = ap.parse_args(argv)
     if args.root_stress:
         run_root_stress(args.size, args.root_ms * 1e-3, args.root_stress)
@@ -175,19 +237,16 @@ def main(argv=None) -> None:
     opts = cfg.dynamics
     t0 = time.perf_counter()
     rigid = _model(cfg)
-    if rigid.compiled is not None:  # compile (or load from numba's cache) before timing
-        rigid.compiled.jac(0.0, np.ones(rigid.layout.size) * 0.04)
-    print(
-        f"model build + numba kernel compile/load: {time.perf_counter() - t0:.1f} s "
-        f"({'compiled kernel' if rigid.compiled is not None else 'numpy right-hand side'})"
-    )
+    y0, _ = rigid.quasi_static_state()
+    atol = rigid.atol_from_options(opts)
+    rtol = opts.rtol
+    for m in METHODS:  # compile (or load from numba's cache) before timing
+        run_workbench(rigid, y0, 1e-5, rtol, atol, m)
+    print(f"model build + numba kernels compile/load: {time.perf_counter() - t0:.1f} s")
     # the baseline runs on the numpy reference right-hand side (BearingModel.evaluate)
     base_model = _model(cfg)
     base_model.use_compiled = False
     base_model.refresh()
-    y0, _ = rigid.quasi_static_state()
-    atol = rigid.atol_from_options(opts)
-    rtol = opts.rtol
     print(
         f"N1013, 3000 N, 6000 r/min, rtol {rtol:g}, atol {opts.atol_displacement_m:g} m; "
         f"{rigid.layout.size} states (rigid)"
@@ -199,21 +258,24 @@ def main(argv=None) -> None:
         f"baseline  scipy solve_ivp BDF, FD Jacobian, rigid : {args.baseline_ms:g} ms in {wb:7.2f} s "
         f"({nb} steps, {fb} f-evals) -> {base_rate:.2e} sim-s/wall-s"
     )
-
-    w1, n1, f1, y1 = run_workbench(rigid, y0, args.baseline_ms * 1e-3, rtol, atol)
     lay = rigid.layout
-    dw = abs(y1[lay.vel("cage")][2] - yb[lay.vel("cage")][2]) / abs(yb[lay.vel("cage")][2])
-    print(
-        f"workbench CVODE, compiled rhs + Jacobian, rigid: {args.baseline_ms:g} ms in {w1:7.2f} s "
-        f"({n1} steps) -> ratio {wb / w1:.1f}x  (cage speed differs {dw:.1e} from the baseline)"
-    )
-
-    w2, n2, f2, _ = run_workbench(rigid, y0, args.ms * 1e-3, rtol, atol)
-    rate_r = args.ms * 1e-3 / w2
-    print(
-        f"workbench rigid cage                          : {args.ms:g} ms in {w2:7.2f} s ({n2} steps) "
-        f"-> {rate_r:.2e} sim-s/wall-s = {rate_r / base_rate:.1f}x baseline"
-    )
+    summary = {}
+    short = run_both(rigid, y0, args.baseline_ms * 1e-3, rtol, atol, args.repeat)
+    for m, (w1, n1, f1, y1) in short.items():
+        dw = abs(y1[lay.vel("cage")][2] - yb[lay.vel("cage")][2]) / abs(yb[lay.vel("cage")][2])
+        print(
+            f"workbench {m:>12}, rigid: {args.baseline_ms:g} ms in {w1:7.3f} s ({n1} steps, "
+            f"{f1} f-evals) -> ratio {wb / w1:.1f}x  (cage speed differs {dw:.1e} from the baseline)"
+        )
+        summary[f"rigid_{args.baseline_ms:g}ms_{m}"] = wb / w1
+    long = run_both(rigid, y0, args.ms * 1e-3, rtol, atol, args.repeat)
+    for m, (w2, n2, _, _) in long.items():
+        rate_r = args.ms * 1e-3 / w2
+        print(
+            f"workbench {m:>12}, rigid: {args.ms:g} ms in {w2:7.2f} s ({n2} steps) "
+            f"-> {rate_r:.2e} sim-s/wall-s = {rate_r / base_rate:.1f}x baseline"
+        )
+        summary[f"rigid_{args.ms:g}ms_{m}"] = rate_r / base_rate
 
     if args.reduced:
         from workbench.reduction.reduced import ReducedCage
@@ -226,18 +288,24 @@ def main(argv=None) -> None:
     flex = _model(cfg, red)
     yf, _ = flex.quasi_static_state()
     af = flex.atol_from_options(opts)
-    w3, n3, f3, _ = run_workbench(flex, yf, args.flexible_ms * 1e-3, rtol, af)
-    rate_f = args.flexible_ms * 1e-3 / w3
+    for m in METHODS:
+        run_workbench(flex, yf, 1e-5, rtol, af, m)
+    fl = run_both(flex, yf, args.flexible_ms * 1e-3, rtol, af, args.repeat)
+    for m, (w3, n3, _, _) in fl.items():
+        rate_f = args.flexible_ms * 1e-3 / w3
+        print(
+            f"workbench {m:>12}, flexible cage, {label}: {args.flexible_ms:g} ms in {w3:7.2f} s"
+            f" ({n3} steps) -> {rate_f:.2e} sim-s/wall-s = {rate_f / base_rate:.1f}x baseline;"
+            f" 0.1 s would take ~{0.1 / rate_f:.1f} s"
+        )
+        summary[f"flexible_{m}"] = rate_f / base_rate
     print(
-        f"workbench flexible cage, {label}: {args.flexible_ms:g} ms in {w3:7.2f} s ({n3} steps) "
-        f"-> {rate_f:.2e} sim-s/wall-s = {rate_f / base_rate:.1f}x baseline; "
-        f"0.1 s would take ~{0.1 / rate_f:.0f} s"
+        "SUMMARY "
+        + " ".join(f"{k}={v:.1f}" for k, v in summary.items())
+        + f" n_states_flexible={flex.layout.size}"
     )
-    print(
-        f"SUMMARY rigid_ratio={rate_r / base_rate:.1f} flexible_ratio={rate_f / base_rate:.1f} "
-        f"flexible_0.1s_wall_s={0.1 / rate_f:.0f} n_states_flexible={flex.layout.size}"
-    )
-    np.set_printoptions()
+    if args.quick_case:
+        run_quick_case(args.repeat)
 
 
 if __name__ == "__main__":

@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from workbench.dynamics.integrators.problems import problem_jac, problem_rhs
 from workbench.dynamics.laws._jit import njit
 
@@ -51,7 +52,20 @@ ALPHA = (1.0 - _KAPPA) * GAMMA
 ERROR_CONST = _KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
 
 # slots of the float state ``fs``
-(F_T, F_H, F_C_LU, F_RTOL, F_NEWTON_TOL, F_T_BOUND, F_MAX_STEP, F_T_OLD, F_LU_RTOL, F_RATE, F_CARRY, NF) = range(12)
+(
+    F_T,
+    F_H,
+    F_C_LU,
+    F_RTOL,
+    F_NEWTON_TOL,
+    F_T_BOUND,
+    F_MAX_STEP,
+    F_T_OLD,
+    F_LU_RTOL,
+    F_RATE,
+    F_CARRY,
+    NF,
+) = range(12)
 # slots of the int state ``ist``
 (
     I_ORDER,
@@ -325,8 +339,7 @@ def bdf_advance(
                         rate = dy_norm / dy_norm_old
                         fs[F_RATE] = max(CRDOWN * fs[F_RATE], rate)
                     if rate >= 0.0 and (
-                        rate >= 1.0
-                        or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * dy_norm > tol
+                        rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * dy_norm > tol
                     ):
                         break
                     for k in range(n):
@@ -446,7 +459,9 @@ def bdf_start(prob, fs, ist, y0, atol, D, J, first_step):
     if first_step > 0.0:
         h = first_step
     else:
-        h = initial_step(prob, t0, y0, f0, fs[F_T_BOUND], fs[F_MAX_STEP], fs[F_RTOL], atol, np.empty(n))
+        h = initial_step(
+            prob, t0, y0, f0, fs[F_T_BOUND], fs[F_MAX_STEP], fs[F_RTOL], atol, np.empty(n)
+        )
         ist[I_NFEV] += 1
     fs[F_H] = h
     problem_jac(prob, t0, y0, f0, J)

@@ -109,7 +109,9 @@ def bdf_solve(
         ist[bk.I_K_OUT] = k0
         head = te[0] <= t0
     while True:
-        code = bk.bdf_advance(prob, fs, ist, atol, D, J, half, W, A, M, te, ye, step_t, step_y, batch, keep)
+        code = bk.bdf_advance(
+            prob, fs, ist, atol, D, J, half, W, A, M, te, ye, step_t, step_y, batch, keep
+        )
         m = int(ist[bk.I_N_STEP_BUF])
         if on_step is not None:
             for i in range(m):

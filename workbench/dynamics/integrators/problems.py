@@ -72,7 +72,6 @@ def _kind(prob):
     return prob.instance_class if isinstance(prob, types.BaseNamedTuple) else None
 
 
-
 @overload(problem_rhs, jit_options={"cache": True})
 def _problem_rhs(prob, t, y, dy):
     kind = _kind(prob)
