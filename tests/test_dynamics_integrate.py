@@ -1,4 +1,4 @@
-"""Integration plumbing: structured Jacobian, CVODE vs BDF, failures reported clearly."""
+"""Integration plumbing: the compiled Jacobian, CVODE vs BDF, failures reported clearly."""
 
 from __future__ import annotations
 
@@ -8,7 +8,6 @@ import pytest
 from workbench.config import n1013
 from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
 from workbench.dynamics.integrate import integrate
-from workbench.dynamics.jacobian import structured_jacobian
 from workbench.dynamics.model import BearingModel
 from workbench.errors import ConfigError, SolverError
 
@@ -25,12 +24,12 @@ def _perturbed_state(model, rng):
 
 
 @pytest.mark.parametrize("flexible", [False, True])
-def test_structured_jacobian_matches_central_differences(flexible):
+def test_compiled_jacobian_matches_central_differences(flexible):
     cfg = n1013()
     cage = cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=3)) if flexible else None
     model = BearingModel.from_config(cfg, cage=cage)
     y = _perturbed_state(model, np.random.default_rng(0))
-    J = structured_jacobian(model, 0.0, y)
+    J = model.compiled.jac(0.0, y)
     scale = model.atol_vector() * 1e2
     ref = np.zeros_like(J)
     for c in range(y.size):
@@ -38,9 +37,10 @@ def test_structured_jacobian_matches_central_differences(flexible):
         yp, ym = y.copy(), y.copy()
         yp[c] += h
         ym[c] -= h
-        ref[:, c] = (model.rhs(0.0, yp) - model.rhs(0.0, ym)) / (2 * h)
+        # central differences of the numpy reference model (BearingModel.evaluate)
+        ref[:, c] = (model.evaluate(0.0, yp) - model.evaluate(0.0, ym)) / (2 * h)
     row_scale = np.abs(ref).max(axis=1, keepdims=True) + 1e-30
-    # forward (structured) vs central differences: agreement to 2 % of each row's largest entry
+    # forward (compiled) vs central differences: agreement to 2 % of each row's largest entry
     assert np.max(np.abs(J - ref) / row_scale) < 0.02
     # and the same structure: every entry the reference sees is present
     assert np.all((np.abs(ref) > 1e-6 * row_scale) <= (J != 0))

@@ -7,10 +7,7 @@ import pytest
 
 from workbench.config import n1013
 from workbench.dynamics.flexible import SyntheticRingCage, cage_body_from_reduced
-from workbench.dynamics.jacobian import structured_jacobian
 from workbench.dynamics.model import BearingModel
-
-pytest.importorskip("numba")
 
 
 def _state(model, rng):
@@ -53,15 +50,3 @@ def test_compiled_rhs_equals_numpy_reference(flexible, variant):
     got = model.compiled.rhs(0.0, y)
     # same equations, different operation order: agreement to round-off
     assert np.max(np.abs(got - ref)) <= 1e-11 * np.max(np.abs(ref))
-
-
-def test_compiled_jacobian_matches_structured():
-    cfg = n1013()
-    model = BearingModel.from_config(
-        cfg, cage=cage_body_from_reduced(SyntheticRingCage(cfg, n_pairs=3))
-    )
-    y = _state(model, np.random.default_rng(4))
-    J = model.compiled.jac(0.0, y)
-    Js = structured_jacobian(model, 0.0, y)
-    row = np.abs(Js).max(axis=1, keepdims=True) + 1e-30
-    assert np.max(np.abs(J - Js) / row) < 0.02

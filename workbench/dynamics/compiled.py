@@ -9,10 +9,11 @@ and closure; quadratic orbital drag, Couette spin and cage drag torques).
 ``tests/test_dynamics_integrate_compiled.py`` checks the kernel against the
 numpy model to round-off on random states, so the two cannot drift apart.
 
-Used automatically when numba is installed (``BearingModel.compiled``). The
-Jacobian is a dense forward difference computed inside compiled code (one
-kernel call per column, ~10 us each), which makes the structured Jacobian's
-bookkeeping unnecessary.
+``BearingModel.compiled`` (numba is a required dependency). The Jacobian is a
+dense forward difference computed inside compiled code (one kernel call per
+column, ~10 us each), the one Jacobian of every integrator
+(``workbench.dynamics.integrators``). The kernels' arguments after the state
+travel as one named record, ``KernelArgs``.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from collections import namedtuple
 
 import numpy as np
 
-from workbench.dynamics.laws._jit import HAVE_NUMBA, njit, njit_options
+from workbench.dynamics.laws._jit import njit, njit_options
 from workbench.dynamics.laws.guidance import (
     guide_patch_forces,
     land_contact_force,
@@ -656,8 +657,6 @@ def kernel_args(d: dict, Z: int, n: int, frozen: bool) -> KernelArgs:
 
 def kernels():
     """(rhs_kernel, jac_kernel); compiled on first use, then loaded from numba's cache."""
-    if not HAVE_NUMBA:  # pragma: no cover
-        raise ImportError("numba is not installed")
     return rhs_kernel, jac_kernel
 
 

@@ -104,7 +104,8 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
         self.layout = StateLayout(self.n_rollers, self.cage.n_modes if self.cage else 0)
         self.pocket_angles = 2.0 * math.pi * np.arange(self.n_rollers) / self.n_rollers
         self.freeze_modes = False
-        self.use_compiled = True  # numba kernel for rhs/jac when numba is installed (compiled.py)
+        # numba kernels for rhs/jac (compiled.py); False: the numpy reference ``evaluate``
+        self.use_compiled = True
         self.refresh()
 
     def refresh(self) -> None:
@@ -121,10 +122,9 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
         self._c4 = np.array([L.c_race, L.c_race, L.c_pocket, L.c_pocket])[:, None]
         self.compiled = None
         if self.use_compiled:
-            from workbench.dynamics.compiled import HAVE_NUMBA, CompiledModel
+            from workbench.dynamics.compiled import CompiledModel
 
-            if HAVE_NUMBA:
-                self.compiled = CompiledModel(self)
+            self.compiled = CompiledModel(self)
 
     # ---------------------------------------------------------------- construction
     @classmethod
@@ -585,7 +585,7 @@ class BearingModel(ModelStructure, QuasiStaticStart, ModelInvariants):
         return self.cage.interface_forces(terms["wall_plus"], terms["wall_minus"], patches)
 
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
-        """f(t, y) of y' = f(t, y): the compiled kernel when available, else ``evaluate``."""
+        """f(t, y) of y' = f(t, y): the compiled kernel, or ``evaluate`` (``use_compiled = False``)."""
         if self.compiled is not None:
             return self.compiled.rhs(t, y)
         return self.evaluate(t, y)

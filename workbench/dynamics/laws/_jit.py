@@ -1,4 +1,4 @@
-"""numba's ``njit`` when numba is installed, else the identity (the laws then run as Python).
+"""numba's ``njit`` (numba is a required dependency) with an on-disk cache that cannot go stale.
 
 The scalar laws that the compiled kernel (``workbench.dynamics.compiled``) calls are written
 once, with this decorator, and called alike from the numpy model and from the kernel.
@@ -19,6 +19,8 @@ from __future__ import annotations
 import hashlib
 import os
 from pathlib import Path
+
+import numba
 
 #: the sources every compiled function may depend on (the dynamics package, laws included)
 SOURCES = Path(__file__).resolve().parents[1]
@@ -62,27 +64,16 @@ def refresh_if_stale(dispatcher, fingerprint: str | None = None) -> bool:
     return True
 
 
-try:
-    import numba
+def njit_options(**options):
+    """``numba.njit(cache=True, **options)`` with the cache refreshed when any dynamics
+    source changed (``refresh_if_stale``)."""
 
-    HAVE_NUMBA = True
+    def decorate(f):
+        d = numba.njit(cache=True, **options)(f)
+        refresh_if_stale(d)
+        return d
 
-    def njit_options(**options):
-        """``numba.njit(cache=True, **options)`` with the cache refreshed when any dynamics
-        source changed (``refresh_if_stale``)."""
-
-        def decorate(f):
-            d = numba.njit(cache=True, **options)(f)
-            refresh_if_stale(d)
-            return d
-
-        return decorate
-
-except ImportError:  # pragma: no cover - numba is optional
-    HAVE_NUMBA = False
-
-    def njit_options(**options):
-        return lambda f: f
+    return decorate
 
 
 njit = njit_options()
