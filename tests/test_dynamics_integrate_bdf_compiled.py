@@ -121,6 +121,7 @@ def test_bearing_trajectory_agrees_with_cvode(flexible):
         a = integrate(model, y0, (0, T), method="cvode", rtol=rtol, atol=atol, t_eval=te)
         b = integrate(model, y0, (0, T), method="bdf_compiled", rtol=rtol, atol=atol, t_eval=te)
         assert b.method == "bdf_compiled" and np.array_equal(b.t, te)
+        assert not np.array_equal(a.y[1:], b.y[1:])  # the method choice changes the answer
         for g in groups:
             s = lay.pos(g)
             dev[g, rtol] = np.abs(a.y[:, s] - b.y[:, s]).max() / np.abs(a.y[:, s]).max()
@@ -149,3 +150,15 @@ def test_bearing_needs_the_compiled_model():
     model.use_compiled = False
     with pytest.raises(ConfigError, match="bdf_compiled"):
         integrate(model, np.zeros(model.layout.size), (0, 1e-3), method="bdf_compiled")
+
+
+def test_method_enters_the_config_hash():
+    import dataclasses
+
+    from workbench.config import config_hash
+
+    cfg = n1013()
+    other = dataclasses.replace(
+        cfg, dynamics=dataclasses.replace(cfg.dynamics, method="bdf_compiled")
+    )
+    assert config_hash(cfg) != config_hash(other)

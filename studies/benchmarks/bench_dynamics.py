@@ -19,12 +19,13 @@ ReducedCage from ``--reduced FILE.npz``, else the synthetic thin-ring cage with 
 
 Every workbench figure is the median of ``--repeat`` runs (default 3), the two methods
 alternating; the kernels are compiled (or loaded from numba's cache) before any clock.
-``--quick-case`` also times ``simulate`` of the quick study's case (1.5 mm mesh, 12 modes,
+``--quick-case`` instead times ``simulate`` of the quick study's case (1.5 mm mesh, 12 modes,
 40 ms rigid warm-up + 75 ms flexible, the README's main job's deepest crack) with each
 method, reduced cage from the cache (built on the first call).
 
     .venv/bin/python studies/benchmarks/bench_dynamics.py [--baseline-ms 10] [--ms 100]
-        [--flexible-ms 100] [--reduced FILE] [--modes 20] [--repeat 3] [--quick-case]
+        [--flexible-ms 100] [--reduced FILE] [--modes 20] [--repeat 3]
+    .venv/bin/python studies/benchmarks/bench_dynamics.py --quick-case [--repeat 3]
     .venv/bin/python studies/benchmarks/bench_dynamics.py --root-stress 30 50000hz
         [--size 1.5] [--root-ms 5]      (per-step root-stress cost, mode bases)
     .venv/bin/python studies/benchmarks/bench_dynamics.py --root-stress 30@25 default@250 \
@@ -97,7 +98,7 @@ def run_quick_case(repeat: int) -> None:
     study = load_study(Path(__file__).resolve().parents[1] / "crack_depth.toml", quick=True)
     cfg = study.cases[-1].config  # 1.88 mm
     t0 = time.perf_counter()
-    red = reduced_cage_for_config(cfg)
+    _, red = reduced_cage_for_config(cfg)
     print(f"quick case: reduced cage {red.n_modes} modes in {time.perf_counter() - t0:.1f} s")
     out = {m: [] for m in METHODS}
     for _ in range(repeat):
@@ -226,11 +227,14 @@ def main(argv=None) -> None:
     ap.add_argument("--modes", type=int, default=20)
     ap.add_argument("--repeat", type=int, default=3, help="runs per workbench figure (median)")
     ap.add_argument(
-        "--quick-case", action="store_true", help="also time the quick study case's simulate"
+        "--quick-case", action="store_true", help="time the quick study case's simulate instead"
     )
     args = ap.parse_args(argv)
     if args.root_stress:
         run_root_stress(args.size, args.root_ms * 1e-3, args.root_stress)
+        return
+    if args.quick_case:
+        run_quick_case(args.repeat)
         return
 
     cfg = n1013()
@@ -304,8 +308,6 @@ def main(argv=None) -> None:
         + " ".join(f"{k}={v:.1f}" for k, v in summary.items())
         + f" n_states_flexible={flex.layout.size}"
     )
-    if args.quick_case:
-        run_quick_case(args.repeat)
 
 
 if __name__ == "__main__":
