@@ -85,7 +85,7 @@ ERROR_CONST = _KAPPA * GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
 ) = range(14)
 
 # return codes of ``bdf_advance``
-RUNNING, FINISHED, TOO_SMALL_STEP, TOO_MANY_STEPS, NOT_FINITE, OUTPUT_FULL = 0, 1, -1, -2, -3, 2
+RUNNING, FINISHED, TOO_SMALL_STEP, TOO_MANY_STEPS, NOT_FINITE = 0, 1, -1, -2, -3
 
 
 @njit
@@ -228,7 +228,7 @@ def bdf_advance(
     Newton matrix I - c J as ``iteration_inverse`` forms it. Samples: y_eval[k] for t_eval[k], k from
     ist[I_K_OUT] on, every t_eval in (t_old, t] of an accepted step; with ``keep_steps``,
     step_t / step_y receive the accepted steps (ist[I_N_STEP_BUF] of them this call).
-    Returns RUNNING (batch full), FINISHED, OUTPUT_FULL or a failure code.
+    Returns RUNNING (batch full), FINISHED or a failure code (< 0).
     """
     n = D.shape[1]
     y_predict = np.empty(n)
