@@ -30,6 +30,10 @@ from workbench.commands.options import (
 )
 from workbench.errors import ConfigError
 
+# the values of dynamics.method (config/dynamics.py), listed here so --help imports no stage;
+# tests/test_dynamics_integrate_bdf_compiled.py holds the two lists equal
+INTEGRATORS = ("bdf", "cvode", "bdf_compiled")
+
 
 def _positive_seconds(name: str, value):
     if value is None:
@@ -169,7 +173,9 @@ def register(subparsers) -> None:
     )
     p.add_argument("--rigid-cage", action="store_true", help="rigid cage (no mesh, no modes)")
     p.add_argument(
-        "--method", choices=("bdf", "cvode"), help="integrator (default dynamics.method)"
+        "--method",
+        choices=INTEGRATORS,
+        help="integrator (default dynamics.method)",
     )
     p.add_argument("--rate", type=float, metavar="HZ", help="output sampling rate (Hz)")
     p.add_argument(
