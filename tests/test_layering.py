@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1] / "workbench"
 # (rule 3 still forbids circles); a module may import any earlier layer.
 LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     # errors, contracts, and the files and checksums (storage) that the config writes through
-    ("base", ("errors", "values", "contracts", "lazy", "threads", "storage", "integrity")),
+    ("base", ("errors", "values", "contracts", "lazy", "threads", "storage")),
     ("config", ("config",)),
     ("support", ("guards",)),  # the guard mechanics (reads its limits through the config)
     ("mesh", ("mesh",)),
@@ -44,8 +44,8 @@ LAYERS: tuple[tuple[str, tuple[str, ...]], ...] = (
     ("fracture", ("fracture",)),
     ("interop", ("interop",)),  # beside the chain: handed FE / reduced objects, writes files
     ("study", ("study",)),
-    ("tools", ("verify", "caches", "testing")),  # call every stage
-    ("commands", ("commands", "cli", "command")),  # on top: parse, call the public API, print
+    ("tools", ("verify", "testing")),  # call every stage
+    ("commands", ("commands",)),  # on top: parse, call the public API, print
 )
 
 # Layers that may import less than every earlier layer: interop is handed the FE model and
