@@ -52,7 +52,8 @@ def test_nominal_stress_two_ways_agree_and_the_paper_factor_fails():
 
 def test_section_linearisation_is_exact_for_a_linear_stress():
     from workbench.errors import ConfigError
-    from workbench.post.k_loading import linearised_section, strip_geometry_factor
+    from workbench.fracture.geometry import strip_geometry_factor
+    from workbench.post.k_loading import linearised_section
 
     x = np.linspace(0, 2e-3, 9)
     sm, sb = linearised_section(x, 30e6 + 20e6 * (1 - 2 * x / 2e-3), 2e-3)

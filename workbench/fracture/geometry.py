@@ -224,3 +224,23 @@ def nominal_K(sigma: float, a: float, Y: float = PAPER_EDGE_FACTOR) -> float:
     """K = Y σ √(πa) of the nominal stress σ (Pa·√m; σ in Pa, a in m). Irwin 1957; Yang et al.
     2025. (The K extracted from an FE field is ``workbench.fracture.sif.stress_intensity``.)"""
     return Y * sigma * math.sqrt(math.pi * a)
+
+
+def strip_geometry_factor(sigma_m: float, sigma_b: float, a: float, W: float) -> float:
+    """Y of K = Y sigma_s sqrt(pi a) referred to the surface stress sigma_s = sigma_m + sigma_b of
+    a linearised section: (sigma_m F_t(a/W) + sigma_b F_b(a/W)) / sigma_s, F_t and F_b Tada's
+    edge-crack strip factors in tension and bending (``fracture.geometry``)."""
+    s_s = sigma_m + sigma_b
+    if not (math.isfinite(s_s) and s_s != 0):
+        raise ConfigError("sigma_m + sigma_b", s_s, "a nonzero surface stress")
+    alpha = a / W
+    return (
+        sigma_m * edge_crack_strip_tension(alpha) + sigma_b * edge_crack_strip_bending(alpha)
+    ) / s_s
+
+
+def nominal_stress_from_K(K: float, sigma_m: float, sigma_b: float, a: float, W: float) -> float:
+    """The surface nominal stress a crack's K implies, K / (Y sqrt(pi a)), with the Y of the
+    uncracked section's stress distribution (``strip_geometry_factor``); to be compared with
+    the uncracked section's own surface stress sigma_m + sigma_b."""
+    return K / (strip_geometry_factor(sigma_m, sigma_b, a, W) * math.sqrt(math.pi * a))

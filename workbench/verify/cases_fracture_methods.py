@@ -167,12 +167,9 @@ def _strip_in_tension_and_bending():
 
 def nominal_checks(Y_override: float | None = None, **opts) -> list[Check]:
     from workbench.fe.stress import element_stress
+    from workbench.fracture.geometry import nominal_stress_from_K
     from workbench.fracture.sif import stress_intensity
-    from workbench.post.k_loading import (
-        linearised_section,
-        nominal_stress_from_K,
-        section_stress,
-    )
+    from workbench.post.k_loading import linearised_section, section_stress
 
     mesh, u, E, nu = _strip_in_tension_and_bending()
     c = NOMINAL_CASE
