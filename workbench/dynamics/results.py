@@ -44,7 +44,12 @@ from workbench.fe.stress import von_mises
 # relative; 18.730213871 -> 18.730214130 MPa in tests/test_study_options.py's 1 ms case).
 # An empty dict stores everything in double again. ``simulate`` builds the history in
 # float32 too, so a fresh result and its reloaded file hold the same values.
-STORAGE_DTYPES = {"root_stress": np.float32}
+# ``step_front_K`` (accepted step x front station x mode, issue 19) is the other large variable
+# (79 of 125 MB on the quick 1.88 mm case: 43k steps x 76 stations x 3): single precision
+# (7 significant digits) is far below the K extraction's own error (about 1 %, the
+# interaction-integral check) and the statistics' CIs (issue 22 item 3: the history stored
+# at the size it needs).
+STORAGE_DTYPES = {"root_stress": np.float32, "step_front_K": np.float32}
 
 __all__ = [
     "REQUIRED",

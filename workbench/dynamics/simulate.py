@@ -148,9 +148,8 @@ def simulation_dataset(
         K = recorder.functional_steps()
         if K is not None:
             dims, units, desc = VARIABLES["step_front_K"]
-            data["step_front_K"] = xr.Variable(
-                dims, K.reshape(K.shape[0], -1, 3), {"units": units, "long_name": desc}
-            )
+            K = K.reshape(K.shape[0], -1, 3).astype(STORAGE_DTYPES.get("step_front_K", float))
+            data["step_front_K"] = xr.Variable(dims, K, {"units": units, "long_name": desc})
             coords["K_mode"] = ["I", "II", "III"]
             if recorder.functional_coords is not None:
                 coords["front_station"] = ("front_station", recorder.functional_coords)
