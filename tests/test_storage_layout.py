@@ -33,9 +33,10 @@ def _calls(path: Path, name: str) -> int:
 
 
 def test_storage_imports_no_stage():
-    """Every stage may use storage, so storage uses none of them (only the error types; the
-    stale-temp-file threshold is read with the config's environment-number check)."""
-    allowed = {"workbench.errors", "workbench.config.core"}
+    """Every stage may use storage, so storage uses none of them, nor the config: only the
+    error types and the base layer's value checks (``workbench.values``: the stale-temp-file
+    threshold is read with its environment-number check)."""
+    allowed = {"workbench.errors", "workbench.values"}
     for path in (ROOT / "storage").glob("*.py"):
         other = {n for n in _imports(path) if not n.startswith("workbench.storage")}
         assert other <= allowed, (path.name, other - allowed)

@@ -217,11 +217,20 @@ def test_mesh_independence_gci_on_the_statistic_and_on_K(tmp_path, statistic):
 
 
 def test_table_says_whether_the_paper_lies_inside_our_ci():
-    from types import SimpleNamespace
+    from workbench.study.result import CaseResult
 
     def result(sigma, ci, statistic):
-        return SimpleNamespace(
-            sigma_max_mpa=sigma, sigma_ci95_mpa=ci, statistic=statistic, cycles_paper_form=None
+        return CaseResult(
+            case_id="00",
+            index=0,
+            label="0 deg",
+            params={},
+            case_key="k",
+            chain="dynamic",
+            status="ok",
+            sigma_max_mpa=sigma,
+            sigma_ci95_mpa=ci,
+            statistic=statistic,
         )
 
     s = load_study("studies/crack_angle.toml")

@@ -211,7 +211,7 @@ def plot_sigma_and_life(
         a1.plot(x, sig_nom, "D-", label=mathtext("σ_nom (from K)"))
     root = _values(cases, "sigma_max_mpa")
     name = str(rows[0].get("root_stress_name") or "root stress")
-    root_ci = [getattr(r, "sigma_ci95_mpa", None) for _, r, _ in cases]
+    root_ci = [r.sigma_ci95_mpa for _, r, _ in cases]
     a1.errorbar(
         x,
         root,

@@ -142,7 +142,7 @@ def _num(v) -> float | None:
 
 
 def _life_dict(r) -> dict:
-    life = getattr(r, "life", None)
+    life = r.life
     if life is None:
         return {}
     d = life.to_dict() if hasattr(life, "to_dict") else dict(life)
@@ -195,10 +195,10 @@ def life_headline(r) -> dict:
     else:
         text = f"{cycles:.3g} cycles, " + (f"{hours:.3g} h" if hours is not None else f"{NA} h")
     warning = warning_short = ""
-    cl = getattr(r, "crack_loading", None)
-    fe_dk = _num(getattr(cl, "delta_K_mpa_sqrt_m", None)) if cl else None
+    cl = r.crack_loading
+    fe_dk = _num(cl.delta_K_mpa_sqrt_m) if cl else None
     fe_label = "the FE ΔK"
-    if fe_dk is None and getattr(r, "sif", None) is not None and _num(r.sif.K_I) is not None:
+    if fe_dk is None and r.sif is not None and _num(r.sif.K_I) is not None:
         fe_dk, fe_label = abs(float(r.sif.K_I)), "the FE K_I at the statistic's instant"
     if d.get("propagates") and src != "fe" and fe_dk is not None and dk_th and fe_dk < dk_th:
         warning = (
@@ -259,14 +259,14 @@ def case_headline(case, r, case_dir, pub: dict | None, measure: str = "von_mises
     the paper's σmax, the root stress as an extra quantity under its own name, the life and
     what it is built from. A quantity not computed is None (printed ``n/a``).
     """
-    cl = getattr(r, "crack_loading", None)
+    cl = r.crack_loading
     get = (lambda k: _num(getattr(cl, k, None))) if cl else (lambda k: None)
-    k_ci = getattr(cl, "K_I_max_ci95_mpa_sqrt_m", None) if cl else None
+    k_ci = cl.K_I_max_ci95_mpa_sqrt_m if cl else None
     k_rev = (cl.extra.get("K_I_max_per_revolution_range_mpa_sqrt_m") if cl else None) or None
     sig_nom = get("sigma_nominal_mpa")
     paper_sigma = _num(pub.get("sigma_max_mpa")) if pub else None
-    rev = revolution_range_mpa(case_dir, measure) if getattr(r, "chain", "") == "dynamic" else None
-    ci = getattr(r, "sigma_ci95_mpa", None)
+    rev = revolution_range_mpa(case_dir, measure) if r.chain == "dynamic" else None
+    ci = r.sigma_ci95_mpa
     life = life_headline(r)
     return {
         "K_I_max_mpa_sqrt_m": get("K_I_max_mpa_sqrt_m"),
@@ -279,14 +279,14 @@ def case_headline(case, r, case_dir, pub: dict | None, measure: str = "von_mises
         "sigma_nominal_rel_diff_pct": _rel_pct(sig_nom, paper_sigma),
         "paper_cycles": _num(pub.get("cycles")) if pub else None,
         "root_stress_name": root_stress_name(
-            getattr(r, "sigma_measure", "") or measure,
-            getattr(r, "statistic", None),
-            getattr(r, "chain", "dynamic"),
+            r.sigma_measure or measure,
+            r.statistic,
+            r.chain,
         ),
-        "root_stress_mpa": _num(getattr(r, "sigma_max_mpa", None)),
+        "root_stress_mpa": _num(r.sigma_max_mpa),
         "root_stress_ci95_mpa": list(ci) if ci else None,
         "root_stress_revolution_range_mpa": None if rev is None else [rev[0], rev[1]],
-        "n_revolutions": getattr(r, "n_revolutions", None),
+        "n_revolutions": r.n_revolutions,
         "life": life,
     }
 
@@ -472,7 +472,7 @@ def table_rows(cases, paper: dict, paper_key: str, spread: dict | None = None) -
         row["paper_sigma_max_mpa"] = pub.get("sigma_max_mpa") if pub else None
         row["paper_cycles"] = pub.get("cycles") if pub else None
         row["paper_propagates"] = pub.get("propagates") if pub else None
-        ok = getattr(r, "ok", True)
+        ok = r.ok
         h = case_headline(c, r, d, pub) if ok else None
         if h:
             for k in (
@@ -500,17 +500,13 @@ def table_rows(cases, paper: dict, paper_key: str, spread: dict | None = None) -
             life = h["life"]
             row["life"] = life["text"] + (f" ({life['warning_short']})" if life["warning"] else "")
             row["hours"], row["K_source"] = life["hours"], life["K_source"]
-        row["root_stress_rel_diff_pct"] = _rel_pct(
-            getattr(r, "sigma_max_mpa", None), row["paper_sigma_max_mpa"]
-        )
-        ci = getattr(r, "sigma_ci95_mpa", None)
+        row["root_stress_rel_diff_pct"] = _rel_pct(r.sigma_max_mpa, row["paper_sigma_max_mpa"])
+        ci = r.sigma_ci95_mpa
         row["sigma_ci95"] = f"{ci[0]:.4g}–{ci[1]:.4g}" if ci else None
         pv = row["paper_sigma_max_mpa"]
         row["paper_in_ci95"] = bool(ci[0] <= pv <= ci[1]) if (ci and pv is not None) else None
         # the paper tabulates the Paris life to the toughness size without threshold: compare like with like
-        row["cycles_rel_diff_pct"] = _rel_pct(
-            getattr(r, "cycles_paper_form", None), row["paper_cycles"]
-        )
+        row["cycles_rel_diff_pct"] = _rel_pct(r.cycles_paper_form, row["paper_cycles"])
         sp = (spread or {}).get(c.index)
         if sp:
             row["realisations"] = sp["runs"]
@@ -654,7 +650,7 @@ def write_life_inputs(cases, out: Path, parameter: str = "") -> dict[str, str]:
         pts = sorted(
             (float(c.params[parameter]), float(r.Y_fe))
             for c, r, _ in cases
-            if r.ok and _num(getattr(r, "Y_fe", None)) is not None
+            if r.ok and _num(r.Y_fe) is not None
         )
         if len(pts) >= 2:
             lines = [
@@ -1195,8 +1191,8 @@ def _swept(study) -> list[str]:
 def timing_summary(cases, wall_s: float) -> dict[str, Any]:
     """This run's wall time beside the computing time of its cases: a resumed case reports the
     wall time of the run that computed it, so a warm re-run does not pass for the whole cost."""
-    resumed = [r for _, r, _ in cases if getattr(r, "resumed", False)]
-    ran = [r for _, r, _ in cases if not getattr(r, "resumed", False)]
+    resumed = [r for _, r, _ in cases if r.resumed]
+    ran = [r for _, r, _ in cases if not r.resumed]
     return {
         "wall_s": round(wall_s, 3),
         "compute_s": round(sum(float(r.wall_s or 0.0) for _, r, _ in cases), 3),

@@ -188,7 +188,7 @@ def mesh_independence_section(cases, out: Path, figures: dict, paper_study: dict
         "| quantity | h (mm) | values | observed order p | extrapolated | GCI fine (%) | GCI medium (%) | note |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    statistic = str(getattr(ok[order[0]][1], "statistic", "") or "max")
+    statistic = str(ok[order[0]][1].statistic or "max")
     for key, label in (
         ("sigma_max_mpa", f"σ_ref = {statistic} (MPa)"),
         ("K_I", f"K_I at the {statistic} instant (MPa√m)"),
@@ -208,7 +208,7 @@ def mesh_independence_section(cases, out: Path, figures: dict, paper_study: dict
         if key == "sigma_max_mpa":
             # sorted by h like rr.phi: the statistic's CI at each mesh, and whether the mesh
             # changes exceed it (else the GCI measures the statistic's scatter)
-            ci = [getattr(ok[i][1], "sigma_ci95_mpa", None) for i in order]
+            ci = [ok[i][1].sigma_ci95_mpa for i in order]
             res = resolved_by_ci(rr.phi, ci)
             conv[key]["ci95_mpa"] = ci
             conv[key]["ci_resolution"] = res
