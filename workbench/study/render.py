@@ -112,9 +112,8 @@ def check_render_libraries() -> None:
 
 
 # The child's script: the smallest render through the same path as the nephograms (PyVista off
-# screen, one screenshot). Run with ``sys.executable -c``.
+# screen, one screenshot). Run with ``sys.executable -c`` and PYVISTA_OFF_SCREEN=true.
 PROBE_SCRIPT = (
-    "import os; os.environ.setdefault('PYVISTA_OFF_SCREEN', 'true')\n"
     "import pyvista as pv\n"
     "pl = pv.Plotter(off_screen=True, window_size=(32, 32))\n"
     "pl.add_mesh(pv.Cube())\n"

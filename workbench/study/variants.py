@@ -28,9 +28,7 @@ def variant_study(
     for table in (data.setdefault("study", {}), data.get("quick", {}).get("study", {})):
         for k in (*SWEEP_KEYS, "realisations"):  # a variant's case list is explicit
             table.pop(k, None)
-    data["study"].update(
-        {"name": name, "cases": cases, "render": False, "richardson": False, "realisations": 1},
-    )
+    data["study"].update({"name": name, "cases": cases, "render": False, "richardson": False})
     return study_from_dict(data, quick=quick, source=source)
 
 
